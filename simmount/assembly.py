@@ -1,0 +1,125 @@
+"""Matrices of the engine mount system: paper Eqs. (4)–(11).
+
+DOF order throughout is the paper's Eq. (11): ``{q_c; x_e}`` — the foundation's
+``n`` modal coordinates first, then the engine's ``x_cg`` (3) and ``θ_cg`` (3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kinematics import relative_displacement_operator, transformation_matrix
+from .model import MountSystem
+
+
+def engine_mount_stiffness(k: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """``[K_e]_i`` of Eq. (6): ``[[K, K T], [T^T K, T^T K T]]``, shape (6, 6)."""
+    t = transformation_matrix(r)
+    kt = k @ t
+    return np.block([[k, kt], [t.T @ k, t.T @ kt]])
+
+
+def foundation_coupling_stiffness(k: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """``[K_mc]_i`` of Eq. (7): ``[[K], [T^T K]]``, shape (6, 3)."""
+    t = transformation_matrix(r)
+    return np.vstack([k, t.T @ k])
+
+
+def coupled_stiffness(system: MountSystem) -> np.ndarray:
+    """Stiffness matrix of Eq. (11), shape (n + 6, n + 6).
+
+    Blocks: ``K_g + u_c^T K_M u_c`` (Eqs. 8–9), ``-u_c^T K_m`` (Eq. 10) and
+    ``Σ K_e,i`` (Eq. 6), with ``K_m``'s mount rows the ``K_mc,i^T`` of Eq. (7).
+    """
+    f = system.foundation
+    n = f.n_modes
+    kk = np.zeros((n + 6, n + 6))
+    kk[:n, :n] = np.diag(f.modal_stiffness())
+    for m in system.mounts:
+        k = m.stiffness_matrix()
+        u = f.shape_at(m.foundation_point)  # (3, n)
+        kmc = foundation_coupling_stiffness(k, m.offset)  # (6, 3)
+        kk[:n, :n] += u.T @ k @ u
+        kk[:n, n:] -= u.T @ kmc.T
+        kk[n:, :n] -= kmc @ u
+        kk[n:, n:] += engine_mount_stiffness(k, m.offset)
+    return kk
+
+
+def coupled_mass(system: MountSystem) -> np.ndarray:
+    """Mass matrix of Eq. (11) (corrected): ``block-diag(M_g, M_e)``."""
+    n = system.foundation.n_modes
+    mm = np.zeros((n + 6, n + 6))
+    mm[:n, :n] = np.diag(system.foundation.modal_mass)
+    mm[n:, n:] = system.engine.mass_matrix()
+    return mm
+
+
+def mount_operators(system: MountSystem) -> np.ndarray:
+    """Relative-displacement operators of all mounts stacked, shape (n_mounts, 3, n + 6)."""
+    f = system.foundation
+    return np.array(
+        [relative_displacement_operator(m.offset, f.shape_at(m.foundation_point)) for m in system.mounts]
+    )
+
+
+def physical_damping(system: MountSystem) -> np.ndarray:
+    """Viscous damping matrix of the physical damping model, shape (n + 6, n + 6).
+
+    Mount dampers enter like the stiffness (``Σ B_i^T C_i B_i``); the foundation
+    adds its modal damping ``diag(2 ζ_k ω_k m_k)``. Not in the paper, whose
+    Eq. (14) uses modal damping of the coupled modes instead.
+    """
+    f = system.foundation
+    n = f.n_modes
+    b = mount_operators(system)
+    c = np.zeros((n + 6, n + 6))
+    for bi, m in zip(b, system.mounts):
+        c += bi.T @ m.damping_matrix() @ bi
+    c[:n, :n] += np.diag(2 * f.damping_ratio * f.omega * f.modal_mass)
+    return c
+
+
+@dataclass(frozen=True)
+class SystemMatrices:
+    """M, K and physical C of Eq. (11) with the output operators.
+
+    Attributes
+    ----------
+    m, k, c : ndarray, shape (N, N)
+        N = n_modes + 6.
+    mount_b : ndarray, shape (n_mounts, 3, N)
+        Relative mount displacement ``x_m − x_mc`` per DOF vector.
+    mount_k, mount_c : ndarray, shape (n_mounts, 3, 3)
+        Mount stiffness and damping in vehicle axes.
+    response_phi : ndarray, shape (n_resp, 3, N)
+        Displacement of the response points per DOF vector.
+    """
+
+    m: np.ndarray
+    k: np.ndarray
+    c: np.ndarray
+    mount_b: np.ndarray
+    mount_k: np.ndarray
+    mount_c: np.ndarray
+    response_phi: np.ndarray
+
+
+def assemble(system: MountSystem) -> SystemMatrices:
+    """All matrices of one system (the optimiser's inner-loop entry point)."""
+    f = system.foundation
+    n = f.n_modes
+    resp = np.zeros((len(system.response_points), 3, n + 6))
+    for j, name in enumerate(system.response_points):
+        resp[j, :, :n] = f.shape_at(name)
+    return SystemMatrices(
+        m=coupled_mass(system),
+        k=coupled_stiffness(system),
+        c=physical_damping(system),
+        mount_b=mount_operators(system),
+        mount_k=np.array([m.stiffness_matrix() for m in system.mounts]),
+        mount_c=np.array([m.damping_matrix() for m in system.mounts]),
+        response_phi=resp,
+    )

@@ -1,0 +1,64 @@
+"""Rubber mount: attachment point, principal axes, stiffness and damping."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+
+def axis_angle_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation matrix turning vectors by ``angle`` [rad] about ``axis`` (Rodrigues)."""
+    a = np.asarray(axis, float)
+    a = a / np.linalg.norm(a)
+    s = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + np.sin(angle) * s + (1 - np.cos(angle)) * (s @ s)
+
+
+@dataclass(frozen=True)
+class Mount:
+    """One rubber mount between the E/T body and the foundation.
+
+    Attributes
+    ----------
+    name : str
+    offset : ndarray, shape (3,)
+        Attachment point relative to the E/T CG, vehicle axes [m] (``r_m`` of Eq. 1).
+    rotation : ndarray, shape (3, 3)
+        Columns are the mount's principal axes (p, q, r) in vehicle axes; r is the
+        compression (axial) axis of the rubber, p and q are shear axes.
+    stiffness : ndarray, shape (3,)
+        Principal stiffnesses (k_p, k_q, k_r) [N/m].
+    damping : ndarray, shape (3,)
+        Principal viscous damping (c_p, c_q, c_r) [N s/m]; used by the physical
+        damping model only.
+    foundation_point : str
+        Name of the foundation point the mount sits on.
+    """
+
+    name: str
+    offset: np.ndarray
+    rotation: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    foundation_point: str
+
+    def stiffness_matrix(self) -> np.ndarray:
+        """``[K]_i`` of Eq. (3) in vehicle axes: R diag(k) R^T, shape (3, 3)."""
+        r = self.rotation
+        return (r * self.stiffness) @ r.T
+
+    def damping_matrix(self) -> np.ndarray:
+        """Viscous damping R diag(c) R^T in vehicle axes [N s/m], shape (3, 3)."""
+        r = self.rotation
+        return (r * self.damping) @ r.T
+
+    def with_offset(self, offset) -> "Mount":
+        return replace(self, offset=np.asarray(offset, float))
+
+    def with_rotation(self, rotation) -> "Mount":
+        return replace(self, rotation=np.asarray(rotation, float))
+
+    def with_stiffness(self, stiffness, damping=None) -> "Mount":
+        d = self.damping if damping is None else np.asarray(damping, float)
+        return replace(self, stiffness=np.asarray(stiffness, float), damping=d)

@@ -1,0 +1,234 @@
+"""Forced response: Eq. (14) modal superposition, direct solve, transmitted forces.
+
+Harmonic convention: a load ``F e^{iΩt}`` gives ``X e^{iΩt}``; amplitudes are complex.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import SystemMatrices, assemble
+from .excitation import Unbalance, engine_load_shape, excitation_frequency, second_order_force, crank_speed
+from .model import MountSystem
+from .modes import undamped_modes
+
+DAMPING_MODELS = ("modal", "physical")
+
+
+def modal_receptance(omega_n, zeta, omega) -> np.ndarray:
+    """Diagonal of Eq. (14): 1 / (ω_n² − Ω² + 2iζ ω_n Ω), shape (n_modes, n_freq)."""
+    wn = np.asarray(omega_n)[:, None]
+    w = np.asarray(omega)[None, :]
+    return 1.0 / (wn**2 - w**2 + 2j * np.asarray(zeta).reshape(-1, 1) * wn * w)
+
+
+def modal_frf(out: np.ndarray, u: np.ndarray, omega_n, zeta, load: np.ndarray, omega) -> np.ndarray:
+    """Eq. (14) for output rows ``out``: ``out U diag(1/(ω_n²−Ω²+2iζω_nΩ)) U^T load``.
+
+    Parameters
+    ----------
+    out : ndarray, shape (n_out, N)
+        Output operator (identity for all DOFs; mount or point rows otherwise).
+    u : ndarray, shape (N, n_modes)
+        Mass-normalised modes.
+    omega_n, zeta : ndarray, shape (n_modes,)
+    load : ndarray, shape (N,)
+        Load vector (per unit of a scalar amplitude).
+    omega : ndarray, shape (n_freq,)
+        Excitation circular frequencies [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n_out, n_freq), complex
+    """
+    participation = (out @ u) * (u.T @ load)  # (n_out, n_modes)
+    return participation @ modal_receptance(omega_n, zeta, omega)
+
+
+def modal_damping_matrix(m: np.ndarray, u: np.ndarray, omega_n, zeta) -> np.ndarray:
+    """Viscous matrix equivalent to modal damping: C = M U diag(2ζω_n) U^T M."""
+    mu = m @ u
+    return (mu * (2 * np.asarray(zeta) * omega_n)) @ mu.T
+
+
+def direct_frf(m, k, c, load, omega) -> np.ndarray:
+    """Solve (K − Ω² M + iΩ C) X = load at every Ω (batched), shape (N, n_freq)."""
+    w = np.asarray(omega)[:, None, None]
+    z = k[None] - w**2 * m[None] + 1j * w * c[None]
+    rhs = np.broadcast_to(np.asarray(load, complex), (len(omega), len(load)))[..., None]
+    return np.linalg.solve(z, rhs)[..., 0].T
+
+
+def output_operator(mats: SystemMatrices) -> np.ndarray:
+    """Rows mapping a DOF vector to [engine DOFs; mount deflections; response points].
+
+    Shape (6 + 3 n_mounts + 3 n_resp, N).
+    """
+    n_dof = mats.m.shape[0]
+    eng = np.zeros((6, n_dof))
+    eng[:, n_dof - 6 :] = np.eye(6)
+    return np.vstack([eng, mats.mount_b.reshape(-1, n_dof), mats.response_phi.reshape(-1, n_dof)])
+
+
+@dataclass(frozen=True)
+class ForcedResponse:
+    """Harmonic response over a speed (or frequency) sweep.
+
+    Attributes
+    ----------
+    speed_rpm : ndarray, shape (S,)
+        Engine speed [rpm] (NaN where the sweep is in frequency only).
+    freq_hz : ndarray, shape (S,)
+        Excitation frequency [Hz].
+    engine_disp : ndarray, shape (6, S), complex
+        x_cg [m] and θ_cg [rad].
+    mount_deflection : ndarray, shape (n_mounts, 3, S), complex
+        x_m − x_mc in vehicle axes [m].
+    mount_force : ndarray, shape (n_mounts, 3, S), complex
+        Force transmitted to the foundation, Eq. (3) (plus the damper force in
+        the physical damping model) [N], vehicle axes.
+    response_disp : ndarray, shape (n_resp, 3, S), complex
+        Displacement of the response points [m].
+    mount_names, response_names : tuple of str
+    """
+
+    speed_rpm: np.ndarray
+    freq_hz: np.ndarray
+    engine_disp: np.ndarray
+    mount_deflection: np.ndarray
+    mount_force: np.ndarray
+    response_disp: np.ndarray
+    mount_names: tuple
+    response_names: tuple
+
+    def mount_force_magnitude(self) -> np.ndarray:
+        """|f| = √(Σ_k |f_k|²) per mount [N], shape (n_mounts, S)."""
+        return np.sqrt(np.sum(np.abs(self.mount_force) ** 2, axis=1))
+
+    def response_vertical(self) -> np.ndarray:
+        """|z| amplitude of each response point [m], shape (n_resp, S) (|RZ| of Table 5)."""
+        return np.abs(self.response_disp[:, 2, :])
+
+
+def _split(system: MountSystem, mats: SystemMatrices, y: np.ndarray, omega, speed_rpm, damping: str):
+    nm = len(system.mounts)
+    eng = y[:6]
+    defl = y[6 : 6 + 3 * nm].reshape(nm, 3, -1)
+    resp = y[6 + 3 * nm :].reshape(-1, 3, y.shape[1])
+    force = np.einsum("mij,mjs->mis", mats.mount_k, defl)
+    if damping == "physical":
+        force = force + 1j * omega * np.einsum("mij,mjs->mis", mats.mount_c, defl)
+    return ForcedResponse(
+        np.asarray(speed_rpm, float), np.asarray(omega) / (2 * np.pi), eng, defl, force, resp,
+        system.mount_names, tuple(system.response_points),
+    )
+
+
+def harmonic_response(
+    system: MountSystem, load: np.ndarray, omega, amplitude=None, damping: str = "modal", speed_rpm=None,
+    mats: SystemMatrices | None = None,
+) -> ForcedResponse:
+    """Response to ``amplitude(Ω) · load e^{iΩt}``.
+
+    Parameters
+    ----------
+    load : ndarray, shape (N,)
+        Load shape over the DOFs of Eq. (11).
+    omega : ndarray, shape (S,)
+        Excitation circular frequency [rad/s].
+    amplitude : ndarray, shape (S,), optional
+        Scalar amplitude per frequency (default 1).
+    damping : {"modal", "physical"}
+        "modal": Eq. (14) with ζ = ``system.modal_damping_ratio`` on every coupled
+        mode. "physical": mount dampers + foundation modal damping, direct solve.
+    """
+    if damping not in DAMPING_MODELS:
+        raise ValueError(f"damping must be one of {DAMPING_MODELS}, got {damping!r}")
+    omega = np.atleast_1d(np.asarray(omega, float))
+    mats = assemble(system) if mats is None else mats
+    out = output_operator(mats)
+    if damping == "modal":
+        wn, u = undamped_modes(mats.m, mats.k)
+        y = modal_frf(out, u, wn, np.full(wn.shape, system.modal_damping_ratio), load, omega)
+    else:
+        y = out @ direct_frf(mats.m, mats.k, mats.c, load, omega)
+    if amplitude is not None:
+        y = y * np.asarray(amplitude)[None, :]
+    if speed_rpm is None:
+        speed_rpm = np.full(omega.shape, np.nan)
+    return _split(system, mats, y, omega, speed_rpm, damping)
+
+
+def engine_load(system: MountSystem, engine_force6: np.ndarray) -> np.ndarray:
+    """Place a 6-vector engine load (F_x, F_y, F_z, M_x, M_y, M_z) into the DOFs of Eq. (11)."""
+    load = np.zeros(system.n_dof)
+    load[system.foundation.n_modes :] = engine_force6
+    return load
+
+
+def unbalance_response(
+    system: MountSystem, unbalance: Unbalance, speed_rpm, damping: str = "modal"
+) -> ForcedResponse:
+    """Response to the 2nd-order unbalance, Eqs. (12)–(14), over engine speeds [rpm]."""
+    speed_rpm = np.atleast_1d(np.asarray(speed_rpm, float))
+    load = engine_load(system, engine_load_shape(unbalance))
+    amp = second_order_force(unbalance, crank_speed(speed_rpm))
+    return harmonic_response(
+        system, load, excitation_frequency(speed_rpm), amp, damping=damping, speed_rpm=speed_rpm
+    )
+
+
+def foundation_response_to_mount_forces(system: MountSystem, mount_force: np.ndarray, omega) -> np.ndarray:
+    """Displacement of the response points of the bare foundation loaded by mount forces.
+
+    The paper's case-1 view: forces from a rigid-foundation model applied to the
+    foundation's modal model (modal damping ζ = ``system.modal_damping_ratio``).
+
+    Parameters
+    ----------
+    mount_force : ndarray, shape (n_mounts, 3, S), complex
+        Forces the mounts transmit to the foundation [N].
+
+    Returns
+    -------
+    ndarray, shape (n_resp, 3, S), complex [m]
+    """
+    f = system.foundation
+    phi_m = np.array([f.shape_at(m.foundation_point) for m in system.mounts])  # (nm, 3, n)
+    modal_force = np.einsum("mik,mis->ks", phi_m, mount_force)  # (n, S)
+    h = modal_receptance(f.omega, np.full(f.n_modes, system.modal_damping_ratio), omega)
+    q = modal_force * h / f.modal_mass[:, None]
+    phi_r = np.array([f.shape_at(p) for p in system.response_points]).reshape(-1, 3, f.n_modes)
+    return np.einsum("pik,ks->pis", phi_r, q)
+
+
+def rigid_foundation_response(
+    system: MountSystem, unbalance: Unbalance, speed_rpm, damping: str = "modal"
+) -> ForcedResponse:
+    """Engine on rigid ground; its mount forces then drive the foundation model.
+
+    Mount forces and engine motion are those of the 6-DOF rigid-ground system;
+    the response points come from `foundation_response_to_mount_forces`.
+    """
+    rigid = unbalance_response(system.with_rigid_foundation(), unbalance, speed_rpm, damping)
+    omega = 2 * np.pi * rigid.freq_hz
+    resp = foundation_response_to_mount_forces(system, rigid.mount_force, omega)
+    return ForcedResponse(
+        rigid.speed_rpm, rigid.freq_hz, rigid.engine_disp, rigid.mount_deflection,
+        rigid.mount_force, resp, rigid.mount_names, rigid.response_names,
+    )
+
+
+def force_transmissibility(system: MountSystem, freq_hz, direction=(0.0, 0.0, 1.0), damping="modal") -> np.ndarray:
+    """|mount force| / |F| for a unit force at the E/T CG (paper Fig. 4).
+
+    Returns
+    -------
+    ndarray, shape (n_mounts, S) [-]
+    """
+    f6 = np.zeros(6)
+    f6[:3] = direction
+    r = harmonic_response(system, engine_load(system, f6), 2 * np.pi * np.asarray(freq_hz, float), damping=damping)
+    return r.mount_force_magnitude()
