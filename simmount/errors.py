@@ -18,3 +18,10 @@ class InputError(ValueError):
         if expected:
             msg += f"; expected {expected}"
         super().__init__(msg)
+
+
+class SimulationError(RuntimeError):
+    """A run that could not finish: divergence, a mount driven past its stop.
+
+    The CLI prints the message and exits with code 3; files already written stay valid.
+    """
