@@ -200,7 +200,9 @@ def foundation_response_to_mount_forces(system: MountSystem, mount_force: np.nda
     modal_force = np.einsum("mik,mis->ks", phi_m, mount_force)  # (n, S)
     h = modal_receptance(f.omega, np.full(f.n_modes, system.modal_damping_ratio), omega)
     q = modal_force * h / f.modal_mass[:, None]
-    phi_r = np.array([f.shape_at(p) for p in system.response_points]).reshape(-1, 3, f.n_modes)
+    phi_r = np.zeros((len(system.response_points), 3, f.n_modes))
+    for j, p in enumerate(system.response_points):
+        phi_r[j] = f.shape_at(p)
     return np.einsum("pik,ks->pis", phi_r, q)
 
 

@@ -1,0 +1,148 @@
+"""Command line: parse, load, call, write. No physics here."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .errors import InputError, SimulationError
+
+
+def default_scenario() -> Path:
+    """``scenarios/default.toml`` of the working directory, else of the source tree."""
+    here = Path.cwd() / "scenarios" / "default.toml"
+    if here.exists():
+        return here
+    return Path(__file__).resolve().parents[1] / "scenarios" / "default.toml"
+
+
+def _load(args):
+    from .io.scenario import load_scenario
+
+    return load_scenario(args.scenario or default_scenario())
+
+
+def cmd_modes(args) -> int:
+    from .io import report
+    from .modes import coupled_modes, engine_rigid_modes, foundation_modes
+
+    sc = _load(args)
+    eng, fnd, cpl = engine_rigid_modes(sc.system), foundation_modes(sc.system), coupled_modes(sc.system)
+    out = report.modes_json(eng, fnd, cpl)
+    text = [
+        f"scenario: {sc.name} ({sc.path})",
+        report.energy_table("Engine on rigid ground (6 modes)", eng, with_foundation=False),
+        report.foundation_table(fnd),
+        report.energy_table(f"Coupled system, Eq. (11) ({sc.system.n_dof} DOF)", cpl),
+    ]
+    if args.full:
+        from .structure.cli_support import full_comparison
+
+        extra, extra_text = full_comparison(sc, cpl)
+        out.update(extra)
+        text += extra_text
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print("\n\n".join(text))
+    return 0
+
+
+def cmd_frf(args) -> int:
+    from .io import report
+    from .io.scenario import parse_rpm_range
+    from .response import rigid_foundation_response, unbalance_response
+
+    sc = _load(args)
+    speed = parse_rpm_range(args.rpm) if args.rpm else sc.speed_rpm
+    flex = unbalance_response(sc.system, sc.unbalance, speed, damping=args.damping)
+    rigid = rigid_foundation_response(sc.system, sc.unbalance, speed, damping=args.damping)
+    written = []
+    if args.plot:
+        from .io.paths import unique_path
+        from .plots.response import plot_mount_forces, plot_response_points
+
+        written.append(plot_mount_forces(flex, rigid, unique_path("logs", f"frf-{sc.name}-mount-forces", ".png"),
+                                         f"{sc.name}: transmitted forces, flexible vs rigid foundation"))
+        if flex.response_names:
+            written.append(plot_response_points(flex, rigid, unique_path("logs", f"frf-{sc.name}-response", ".png"),
+                                                f"{sc.name}: response points"))
+    if args.json:
+        out = report.frf_json(flex, rigid, args.damping, sc.name)
+        out["plots"] = [str(p) for p in written]
+        print(json.dumps(out))
+    else:
+        print(f"scenario: {sc.name} ({sc.path})\n")
+        print(report.frf_text(flex, rigid, args.damping))
+        for p in written:
+            print(f"wrote {p}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .timedomain.cli_support import run_command
+
+    return run_command(_load(args), args)
+
+
+def cmd_optimize(args) -> int:
+    from .optimize.cli_support import optimize_command
+
+    return optimize_command(_load(args), args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="simmount", description=__doc__.splitlines()[0] if __doc__ else None)
+    sub = p.add_subparsers(dest="command", required=True)
+
+    m = sub.add_parser("modes", help="eigen-analysis: engine on rigid ground, foundation, coupled system")
+    m.add_argument("scenario", nargs="?", help="scenario .toml (default: scenarios/default.toml)")
+    m.add_argument("--json", action="store_true", help="print one JSON object")
+    m.add_argument("--full", action="store_true", help="also solve the full FE model (Tables 1-2)")
+    m.set_defaults(func=cmd_modes)
+
+    f = sub.add_parser("frf", help="forced response to the 2nd-order unbalance over a speed range")
+    f.add_argument("scenario", nargs="?")
+    f.add_argument("--rpm", help="START:STOP:STEP [rpm] (default from the scenario's [frf] table)")
+    f.add_argument("--damping", choices=("modal", "physical"), default="modal",
+                   help="modal: Eq. 14 with zeta on every coupled mode (paper); physical: mount dampers + foundation modal damping")
+    f.add_argument("--json", action="store_true")
+    f.add_argument("--plot", action="store_true", help="write PNG figures into logs/")
+    f.set_defaults(func=cmd_frf)
+
+    r = sub.add_parser("run", help="time-domain run-up in Exudyn, logged to Rerun (the main job)")
+    r.add_argument("scenario", nargs="?")
+    r.add_argument("--rpm", help="START:STOP [rpm] of a linear run-up")
+    r.add_argument("--duration", type=float, help="simulated time [s]")
+    r.add_argument("--out", help="output .rrd path (must not exist)")
+    r.add_argument("--json", action="store_true")
+    r.set_defaults(func=cmd_run)
+
+    o = sub.add_parser("optimize", help="optimal mount design, Eq. 15")
+    o.add_argument("scenario", nargs="?")
+    o.add_argument("--case", type=int, choices=(1, 2, 3), default=2)
+    o.add_argument("--method", choices=("nelder-mead", "global"), default="nelder-mead")
+    o.add_argument("--json", action="store_true")
+    o.set_defaults(func=cmd_optimize)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except InputError as e:
+        print(f"simmount: error: {e}", file=sys.stderr)
+        return 2
+    except SimulationError as e:
+        print(f"simmount: simulation stopped: {e}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("simmount: interrupted (Ctrl-C); files written so far are kept", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

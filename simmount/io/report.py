@@ -1,0 +1,107 @@
+"""Results → JSON-ready dicts and plain-text tables (the CLI's output layer)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..modes import SHARE_NAMES, Modes
+from ..response import ForcedResponse
+
+
+def _f(a, nd=6):
+    return [round(float(x), nd) for x in np.ravel(a)]
+
+
+def modes_dict(m: Modes) -> dict:
+    return {
+        "freq_hz": _f(m.freq_hz),
+        "labels": list(m.labels),
+        "energy_share": {k: _f(m.energy[:, j], 4) for j, k in enumerate(SHARE_NAMES)},
+    }
+
+
+def modes_json(engine: Modes, foundation: Modes, coupled: Modes) -> dict:
+    return {
+        "engine_rigid_hz": _f(engine.freq_hz),
+        "foundation_hz": _f(foundation.freq_hz),
+        "coupled_hz": _f(coupled.freq_hz),
+        "engine_rigid": modes_dict(engine),
+        "foundation": {"freq_hz": _f(foundation.freq_hz), "labels": list(foundation.labels)},
+        "coupled": modes_dict(coupled),
+    }
+
+
+def energy_table(title: str, m: Modes, with_foundation=True) -> str:
+    cols = SHARE_NAMES if with_foundation else SHARE_NAMES[:6]
+    head = f"{'mode':>4} {'freq [Hz]':>10}  " + " ".join(f"{c:>6}" for c in cols) + "  label"
+    lines = [title, "kinetic-energy share [%] per DOF", head, "-" * len(head)]
+    for r, fr in enumerate(m.freq_hz):
+        shares = " ".join(f"{100 * m.energy[r, j]:6.1f}" for j in range(len(cols)))
+        lines.append(f"{r + 1:4d} {fr:10.3f}  {shares}  {m.labels[r]}")
+    return "\n".join(lines)
+
+
+def foundation_table(m: Modes) -> str:
+    lines = ["Foundation alone (uncoupled)", f"{'mode':>4} {'freq [Hz]':>10}  label", "-" * 40]
+    lines += [f"{r + 1:4d} {f:10.3f}  {lab}" for r, (f, lab) in enumerate(zip(m.freq_hz, m.labels))]
+    return "\n".join(lines)
+
+
+def response_dict(r: ForcedResponse) -> dict:
+    return {
+        "mount_force_N": {n: _f(r.mount_force_magnitude()[i], 4) for i, n in enumerate(r.mount_names)},
+        "response_disp_m": {n: _f(r.response_vertical()[j], 12) for j, n in enumerate(r.response_names)},
+        "response_disp_xyz_m": {
+            n: {ax: _f(np.abs(r.response_disp[j, k]), 12) for k, ax in enumerate("xyz")}
+            for j, n in enumerate(r.response_names)
+        },
+    }
+
+
+def frf_json(flex: ForcedResponse, rigid: ForcedResponse, damping: str, scenario_name: str) -> dict:
+    out = {
+        "scenario": scenario_name,
+        "damping": damping,
+        "rpm": _f(flex.speed_rpm, 3),
+        "excitation_freq_hz": _f(flex.freq_hz, 4),
+        "quantities": {
+            "mount_force_N": "|f| = sqrt(sum_k |f_k|^2) of the complex amplitudes, Eq. (3), force on the foundation",
+            "response_disp_m": "vertical displacement amplitude |z| (|RZ| of Table 5)",
+        },
+    }
+    out.update(response_dict(flex))
+    out["rigid"] = response_dict(rigid)
+    return out
+
+
+def _peak(speed, values):
+    k = int(np.argmax(values))
+    return values[k], speed[k]
+
+
+def frf_text(flex: ForcedResponse, rigid: ForcedResponse, damping: str) -> str:
+    s = flex.speed_rpm
+    lines = [
+        f"Forced response to the 2nd-order unbalance (Eqs. 12-14), {s[0]:.0f}-{s[-1]:.0f} rpm, "
+        f"{len(s)} speeds, damping model: {damping}",
+        "",
+        f"{'mount':<10} {'peak |F| flexible [N]':>22} {'at rpm':>8} {'peak |F| rigid [N]':>20} {'at rpm':>8}",
+    ]
+    fm, rm = flex.mount_force_magnitude(), rigid.mount_force_magnitude()
+    for i, n in enumerate(flex.mount_names):
+        a, sa = _peak(s, fm[i])
+        b, sb = _peak(s, rm[i])
+        lines.append(f"{n:<10} {a:22.2f} {sa:8.0f} {b:20.2f} {sb:8.0f}")
+    if flex.response_names:
+        lines += ["", f"{'point':<18} {'peak |z| coupled [um]':>22} {'at rpm':>8} {'peak |z| case 1 [um]':>21} {'at rpm':>8}"]
+        fz, rz = flex.response_vertical(), rigid.response_vertical()
+        for j, n in enumerate(flex.response_names):
+            a, sa = _peak(s, fz[j])
+            b, sb = _peak(s, rz[j])
+            lines.append(f"{n:<18} {a * 1e6:22.3f} {sa:8.0f} {b * 1e6:21.3f} {sb:8.0f}")
+    step = max(1, len(s) // 12)
+    lines += ["", "transmitted force |F| [N], flexible (rigid):",
+              f"{'rpm':>6} " + " ".join(f"{n:>20}" for n in flex.mount_names)]
+    for k in range(0, len(s), step):
+        lines.append(f"{s[k]:6.0f} " + " ".join(f"{fm[i, k]:9.2f} ({rm[i, k]:8.2f})" for i in range(len(flex.mount_names))))
+    return "\n".join(lines)

@@ -1,0 +1,182 @@
+"""3D Euler–Bernoulli beam element (12 DOF) with consistent mass.
+
+Node DOF order: ``u, v, w, θx, θy, θz`` (translations [m], rotations [rad]).
+Element matrices follow Przemieniecki, *Theory of Matrix Structural Analysis*
+(1968), §5.6 (stiffness) and §11.4 (consistent mass, with the torsional
+rotary inertia ``ρ J_p L / 3``); local x runs from node 1 to node 2, local y
+and z are the section's principal axes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+
+@dataclass(frozen=True)
+class BeamSection:
+    """Cross-section and material of a beam member.
+
+    Attributes
+    ----------
+    area : float
+        A [m^2].
+    i_y : float
+        Second moment about local y [m^4]; governs bending in the local x–z plane
+        (vertical bending for members lying in the horizontal plane).
+    i_z : float
+        Second moment about local z [m^4] (lateral bending).
+    j : float
+        Torsion constant [m^4] (St Venant; thin-walled closed section 4 A_m^2 t / s).
+    e : float
+        Young's modulus [Pa].
+    g : float
+        Shear modulus [Pa].
+    rho : float
+        Density [kg/m^3].
+    nsm : float
+        Non-structural mass per length [kg/m] (trim, harness, fuel lines), carried
+        as translational consistent mass only.
+    """
+
+    area: float
+    i_y: float
+    i_z: float
+    j: float
+    e: float = 2.1e11
+    g: float = 8.1e10
+    rho: float = 7850.0
+    nsm: float = 0.0
+
+    @property
+    def mass_per_length(self) -> float:
+        """ρA + nsm [kg/m]."""
+        return self.rho * self.area + self.nsm
+
+    def scaled(self, bending_y=1.0, bending_z=1.0, torsion=1.0) -> "BeamSection":
+        """Copy with i_y, i_z, j multiplied (calibration knobs)."""
+        return BeamSection(self.area, self.i_y * bending_y, self.i_z * bending_z, self.j * torsion,
+                           self.e, self.g, self.rho, self.nsm)
+
+
+def _bending_stiffness(ei: float, length: float) -> np.ndarray:
+    """Planar Hermite bending stiffness for DOFs (w1, w1', w2, w2'), shape (4, 4)."""
+    ll = length
+    return ei / ll**3 * np.array(
+        [[12, 6 * ll, -12, 6 * ll], [6 * ll, 4 * ll**2, -6 * ll, 2 * ll**2],
+         [-12, -6 * ll, 12, -6 * ll], [6 * ll, 2 * ll**2, -6 * ll, 4 * ll**2]]
+    )
+
+
+def _bending_mass(m: float, length: float) -> np.ndarray:
+    """Planar consistent bending mass for DOFs (w1, w1', w2, w2'), shape (4, 4)."""
+    ll = length
+    return m / 420.0 * np.array(
+        [[156, 22 * ll, 54, -13 * ll], [22 * ll, 4 * ll**2, 13 * ll, -3 * ll**2],
+         [54, 13 * ll, 156, -22 * ll], [-13 * ll, -3 * ll**2, -22 * ll, 4 * ll**2]]
+    )
+
+
+# (v, θz): θz = +dv/dx; (w, θy): θy = −dw/dx, hence the sign flip on the slopes.
+_V_DOFS = np.array([1, 5, 7, 11])
+_W_DOFS = np.array([2, 4, 8, 10])
+_W_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
+
+
+def local_matrices(length: float, sec: BeamSection) -> tuple:
+    """Local stiffness and consistent mass of one element.
+
+    Parameters
+    ----------
+    length : float
+        Element length [m].
+    sec : BeamSection
+
+    Returns
+    -------
+    k, m : ndarray, shape (12, 12)
+        [N/m, N, N m] and [kg, kg m, kg m^2] blocks in local axes.
+    """
+    k = np.zeros((12, 12))
+    m = np.zeros((12, 12))
+    ll = length
+    ax = np.array([0, 6])
+    tx = np.array([3, 9])
+    bar = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    k[np.ix_(ax, ax)] = sec.e * sec.area / ll * bar
+    k[np.ix_(tx, tx)] = sec.g * sec.j / ll * bar
+    k[np.ix_(_V_DOFS, _V_DOFS)] = _bending_stiffness(sec.e * sec.i_z, ll)
+    k[np.ix_(_W_DOFS, _W_DOFS)] = _W_SIGN[:, None] * _bending_stiffness(sec.e * sec.i_y, ll) * _W_SIGN[None, :]
+
+    mt = sec.mass_per_length * ll
+    lumpbar = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6.0
+    m[np.ix_(ax, ax)] = mt * lumpbar
+    polar = sec.rho * (sec.i_y + sec.i_z) * ll
+    m[np.ix_(tx, tx)] = polar * lumpbar
+    m[np.ix_(_V_DOFS, _V_DOFS)] = _bending_mass(mt, ll)
+    m[np.ix_(_W_DOFS, _W_DOFS)] = _W_SIGN[:, None] * _bending_mass(mt, ll) * _W_SIGN[None, :]
+    return k, m
+
+
+def element_rotation(p1: np.ndarray, p2: np.ndarray, ref: np.ndarray | None = None) -> np.ndarray:
+    """Rows are the element's local axes in global coordinates, shape (3, 3).
+
+    Local x points from ``p1`` to ``p2``; local y = normalise(ref × x), local
+    z = x × y. ``ref`` defaults to global z (global x for near-vertical members),
+    so a member in the horizontal plane has local z = global z and ``i_y`` is its
+    vertical-bending inertia.
+    """
+    ex = np.asarray(p2, float) - np.asarray(p1, float)
+    ex = ex / np.linalg.norm(ex)
+    if ref is None:
+        ref = np.array([0.0, 0.0, 1.0]) if abs(ex[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    ey = np.cross(ref, ex)
+    ey = ey / np.linalg.norm(ey)
+    ez = np.cross(ex, ey)
+    return np.vstack([ex, ey, ez])
+
+
+def global_matrices(p1, p2, sec: BeamSection) -> tuple:
+    """Element stiffness and mass in global axes, each shape (12, 12)."""
+    lam = element_rotation(p1, p2)
+    t = np.kron(np.eye(4), lam)
+    k, m = local_matrices(float(np.linalg.norm(np.asarray(p2) - np.asarray(p1))), sec)
+    return t.T @ k @ t, t.T @ m @ t
+
+
+def assemble_beams(nodes: np.ndarray, elements: np.ndarray, sections: list, n_dof: int) -> tuple:
+    """Assemble beam elements into sparse global matrices.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (n_nodes, 3)
+        Node coordinates [m]; node ``i`` owns DOFs ``6 i … 6 i + 5``.
+    elements : ndarray of int, shape (n_elem, 2)
+        Node pairs.
+    sections : list of BeamSection, length n_elem
+    n_dof : int
+        Size of the global matrices (≥ 6 n_nodes; extra DOFs stay empty).
+
+    Returns
+    -------
+    k, m : scipy.sparse.csr_matrix, shape (n_dof, n_dof)
+    """
+    rows, cols, kv, mv = [], [], [], []
+    for (a, b), sec in zip(elements, sections):
+        ke, me = global_matrices(nodes[a], nodes[b], sec)
+        dofs = np.concatenate([6 * a + np.arange(6), 6 * b + np.arange(6)])
+        rr, cc = np.meshgrid(dofs, dofs, indexing="ij")
+        rows.append(rr.ravel())
+        cols.append(cc.ravel())
+        kv.append(ke.ravel())
+        mv.append(me.ravel())
+    if not rows:
+        z = sp.csr_matrix((n_dof, n_dof))
+        return z, z.copy()
+    r = np.concatenate(rows)
+    c = np.concatenate(cols)
+    k = sp.csr_matrix((np.concatenate(kv), (r, c)), shape=(n_dof, n_dof))
+    m = sp.csr_matrix((np.concatenate(mv), (r, c)), shape=(n_dof, n_dof))
+    return k, m

@@ -1,0 +1,168 @@
+"""Engine speed profiles ω(t) and the integrated crank phase φ(t) = ∫ω dt.
+
+Every profile is a piecewise-linear rpm(t) table (a linear run-up has two rows,
+constant speed two equal rows), so ω(t), φ(t) and their derivatives are exact
+closed forms: φ is piecewise quadratic. Beyond the last row the speed is held.
+
+The forcing of Eqs. (12)–(13) is F_z(t) = s(t) · 4 M_p R² ω(t)² / L · cos 2φ(t),
+with s(t) an optional smooth ramp-in (0 → 1, C¹, raised cosine).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..excitation import Unbalance, crank_speed, second_order_force
+
+RPM_TO_RAD_S = 2 * np.pi / 60.0
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """Piecewise-linear engine speed.
+
+    Attributes
+    ----------
+    time_s : ndarray, shape (n,)
+        Strictly increasing breakpoints [s], ``time_s[0] == 0``.
+    speed_rpm : ndarray, shape (n,)
+        Engine (crank) speed at the breakpoints [rpm], > 0.
+    ramp_s : float
+        Duration of the raised-cosine amplitude ramp-in [s]; 0 for none.
+    phase0 : float
+        Crank angle at t = 0 [rad].
+    """
+
+    time_s: np.ndarray
+    speed_rpm: np.ndarray
+    ramp_s: float = 0.0
+    phase0: float = 0.0
+
+    def __post_init__(self):
+        t = np.asarray(self.time_s, float)
+        r = np.asarray(self.speed_rpm, float)
+        if t.ndim != 1 or t.shape != r.shape or t.size < 2:
+            raise ValueError("time_s and speed_rpm must be 1-D of equal length ≥ 2")
+        if t[0] != 0.0 or np.any(np.diff(t) <= 0):
+            raise ValueError("time_s must start at 0 and increase strictly")
+        if np.any(r <= 0):
+            raise ValueError("speed_rpm must be positive")
+        object.__setattr__(self, "time_s", t)
+        object.__setattr__(self, "speed_rpm", r)
+
+    # constructors -------------------------------------------------------
+    @staticmethod
+    def linear(start_rpm: float, stop_rpm: float, duration_s: float, ramp_s: float = 0.0) -> "SpeedProfile":
+        """Linear run-up (or run-down) from ``start_rpm`` to ``stop_rpm`` in ``duration_s``."""
+        return SpeedProfile(np.array([0.0, duration_s]), np.array([start_rpm, stop_rpm], float), ramp_s)
+
+    @staticmethod
+    def constant(speed_rpm: float, duration_s: float, ramp_s: float = 0.0) -> "SpeedProfile":
+        return SpeedProfile(np.array([0.0, duration_s]), np.array([speed_rpm, speed_rpm], float), ramp_s)
+
+    @staticmethod
+    def table(time_s, speed_rpm, ramp_s: float = 0.0) -> "SpeedProfile":
+        """rpm(t) table, linear between rows."""
+        return SpeedProfile(np.asarray(time_s, float), np.asarray(speed_rpm, float), ramp_s)
+
+    # evaluation ---------------------------------------------------------
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1])
+
+    @property
+    def max_rpm(self) -> float:
+        return float(self.speed_rpm.max())
+
+    @property
+    def min_rpm(self) -> float:
+        return float(self.speed_rpm.min())
+
+    @property
+    def is_constant(self) -> bool:
+        return bool(np.all(self.speed_rpm == self.speed_rpm[0]))
+
+    def segments(self):
+        """(t0, t1, ω0 [rad/s], α [rad/s²], φ0 [rad]) per segment, the last one open-ended."""
+        w = self.speed_rpm * RPM_TO_RAD_S
+        t = self.time_s
+        a = np.diff(w) / np.diff(t)
+        phi = self.phase0 + np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))])
+        out = [(t[i], t[i + 1], w[i], a[i], phi[i]) for i in range(len(a))]
+        out.append((t[-1], np.inf, w[-1], 0.0, phi[-1]))
+        return out
+
+    def _seg(self, t):
+        t = np.asarray(t, float)
+        i = np.clip(np.searchsorted(self.time_s, t, side="right") - 1, 0, len(self.time_s) - 1)
+        segs = self.segments()
+        t0 = np.array([s[0] for s in segs])[i]
+        w0 = np.array([s[2] for s in segs])[i]
+        a = np.array([s[3] for s in segs])[i]
+        p0 = np.array([s[4] for s in segs])[i]
+        return t - t0, w0, a, p0
+
+    def omega(self, t):
+        """Crank speed ω(t) [rad/s]."""
+        dt, w0, a, _ = self._seg(t)
+        return w0 + a * dt
+
+    def omega_dot(self, t):
+        """dω/dt [rad/s²] (piecewise constant)."""
+        _, _, a, _ = self._seg(t)
+        return a
+
+    def rpm(self, t):
+        """Engine speed [rpm]."""
+        return self.omega(t) / RPM_TO_RAD_S
+
+    def phase(self, t):
+        """Crank angle φ(t) = φ0 + ∫₀ᵗ ω dt [rad], exact."""
+        dt, w0, a, p0 = self._seg(t)
+        return p0 + w0 * dt + 0.5 * a * dt * dt
+
+    def ramp(self, t):
+        """Amplitude ramp-in s(t) ∈ [0, 1] and its derivative [1/s]."""
+        t = np.asarray(t, float)
+        if self.ramp_s <= 0:
+            return np.ones_like(t), np.zeros_like(t)
+        x = np.clip(t / self.ramp_s, 0.0, 1.0)
+        s = 0.5 * (1 - np.cos(np.pi * x))
+        ds = np.where((t > 0) & (t < self.ramp_s), 0.5 * np.pi / self.ramp_s * np.sin(np.pi * x), 0.0)
+        return s, ds
+
+    def max_excitation_hz(self) -> float:
+        """Highest 2nd-order frequency in the profile [Hz]."""
+        return 2.0 * self.max_rpm / 60.0
+
+
+def force_history(u: Unbalance, profile: SpeedProfile, t):
+    """F_z(t) of Eq. (12) with ramp-in and integrated phase, and dF_z/dt.
+
+    Returns
+    -------
+    f, f_t : ndarray [N], [N/s]
+        The pitch moment is ``u.moment_arm * f`` (Eq. 13).
+    """
+    t = np.asarray(t, float)
+    w = profile.omega(t)
+    wd = profile.omega_dot(t)
+    ph = profile.phase(t)
+    s, ds = profile.ramp(t)
+    c = second_order_force(u, 1.0)  # 4 M_p R² / L
+    amp = c * w * w
+    amp_t = 2 * c * w * wd
+    cs, sn = np.cos(2 * ph), np.sin(2 * ph)
+    f = s * amp * cs
+    f_t = ds * amp * cs + s * amp_t * cs - s * amp * 2 * w * sn
+    return f, f_t
+
+
+def harmonic_phasor_time(profile: SpeedProfile, t):
+    """Complex factor e^{2iφ(t)} relating a phasor of Eq. (14) to the run's signal."""
+    return np.exp(2j * profile.phase(t))
+
+
+__all__ = ["SpeedProfile", "force_history", "harmonic_phasor_time", "crank_speed"]
