@@ -15,16 +15,40 @@ from .model import MountSystem
 
 
 def engine_mount_stiffness(k: np.ndarray, r: np.ndarray) -> np.ndarray:
-    """``[K_e]_i`` of Eq. (6): ``[[K, K T], [T^T K, T^T K T]]``, shape (6, 6)."""
+    """``[K_e]_i`` of Eq. (6): ``[[K, K T], [T^T K, T^T K T]]``.
+
+    Parameters
+    ----------
+    k : ndarray, shape (..., 3, 3)
+        Mount stiffness in vehicle axes [N/m].
+    r : ndarray, shape (..., 3)
+        Mount offsets from the CG [m].
+
+    Returns
+    -------
+    ndarray, shape (..., 6, 6)
+    """
     t = transformation_matrix(r)
+    tt = np.swapaxes(t, -1, -2)
     kt = k @ t
-    return np.block([[k, kt], [t.T @ k, t.T @ kt]])
+    top = np.concatenate([k, kt], axis=-1)
+    bottom = np.concatenate([tt @ k, tt @ kt], axis=-1)
+    return np.concatenate([top, bottom], axis=-2)
 
 
 def foundation_coupling_stiffness(k: np.ndarray, r: np.ndarray) -> np.ndarray:
-    """``[K_mc]_i`` of Eq. (7): ``[[K], [T^T K]]``, shape (6, 3)."""
+    """``[K_mc]_i`` of Eq. (7): ``[[K], [T^T K]]``, shape (..., 6, 3)."""
     t = transformation_matrix(r)
-    return np.vstack([k, t.T @ k])
+    return np.concatenate([k, np.swapaxes(t, -1, -2) @ k], axis=-2)
+
+
+def _mount_arrays(system: MountSystem) -> tuple:
+    """Stiffness (nm, 3, 3), offsets (nm, 3) and foundation shapes (nm, 3, n) of all mounts."""
+    f = system.foundation
+    k = np.array([m.stiffness_matrix() for m in system.mounts])
+    r = np.array([m.offset for m in system.mounts])
+    idx = [f.point_index(m.foundation_point) for m in system.mounts]
+    return k, r, f.phi[idx]
 
 
 def coupled_stiffness(system: MountSystem) -> np.ndarray:
@@ -32,19 +56,18 @@ def coupled_stiffness(system: MountSystem) -> np.ndarray:
 
     Blocks: ``K_g + u_c^T K_M u_c`` (Eqs. 8–9), ``-u_c^T K_m`` (Eq. 10) and
     ``Σ K_e,i`` (Eq. 6), with ``K_m``'s mount rows the ``K_mc,i^T`` of Eq. (7).
+    All mounts at once (vectorised: this is the optimiser's inner loop).
     """
     f = system.foundation
     n = f.n_modes
-    kk = np.zeros((n + 6, n + 6))
-    kk[:n, :n] = np.diag(f.modal_stiffness())
-    for m in system.mounts:
-        k = m.stiffness_matrix()
-        u = f.shape_at(m.foundation_point)  # (3, n)
-        kmc = foundation_coupling_stiffness(k, m.offset)  # (6, 3)
-        kk[:n, :n] += u.T @ k @ u
-        kk[:n, n:] -= u.T @ kmc.T
-        kk[n:, :n] -= kmc @ u
-        kk[n:, n:] += engine_mount_stiffness(k, m.offset)
+    k, r, u = _mount_arrays(system)
+    kmc = foundation_coupling_stiffness(k, r)  # (nm, 6, 3)
+    kk = np.empty((n + 6, n + 6))
+    kk[:n, :n] = np.einsum("mia,mij,mjb->ab", u, k, u)
+    kk[:n, :n][np.diag_indices(n)] += f.modal_stiffness()
+    kk[n:, :n] = -np.einsum("mai,mib->ab", kmc, u)
+    kk[:n, n:] = kk[n:, :n].T
+    kk[n:, n:] = engine_mount_stiffness(k, r).sum(axis=0)
     return kk
 
 
@@ -59,10 +82,8 @@ def coupled_mass(system: MountSystem) -> np.ndarray:
 
 def mount_operators(system: MountSystem) -> np.ndarray:
     """Relative-displacement operators of all mounts stacked, shape (n_mounts, 3, n + 6)."""
-    f = system.foundation
-    return np.array(
-        [relative_displacement_operator(m.offset, f.shape_at(m.foundation_point)) for m in system.mounts]
-    )
+    _, r, u = _mount_arrays(system)
+    return relative_displacement_operator(r, u)
 
 
 def physical_damping(system: MountSystem) -> np.ndarray:
@@ -107,8 +128,11 @@ class SystemMatrices:
     response_phi: np.ndarray
 
 
-def assemble(system: MountSystem) -> SystemMatrices:
-    """All matrices of one system (the optimiser's inner-loop entry point)."""
+def assemble(system: MountSystem, with_damping: bool = True) -> SystemMatrices:
+    """All matrices of one system (the optimiser's inner-loop entry point).
+
+    ``with_damping=False`` leaves ``c`` as zeros (Eq. 14's modal damping needs no C).
+    """
     f = system.foundation
     n = f.n_modes
     resp = np.zeros((len(system.response_points), 3, n + 6))
@@ -117,7 +141,7 @@ def assemble(system: MountSystem) -> SystemMatrices:
     return SystemMatrices(
         m=coupled_mass(system),
         k=coupled_stiffness(system),
-        c=physical_damping(system),
+        c=physical_damping(system) if with_damping else np.zeros((n + 6, n + 6)),
         mount_b=mount_operators(system),
         mount_k=np.array([m.stiffness_matrix() for m in system.mounts]),
         mount_c=np.array([m.damping_matrix() for m in system.mounts]),

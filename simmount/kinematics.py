@@ -24,11 +24,11 @@ def transformation_matrix(r: np.ndarray) -> np.ndarray:
     ndarray, shape (..., 3, 3)
     """
     r = np.asarray(r, float)
-    x, y, z = r[..., 0], r[..., 1], r[..., 2]
-    o = np.zeros_like(x)
-    return np.stack(
-        [np.stack([o, z, -y], -1), np.stack([-z, o, x], -1), np.stack([y, -x, o], -1)], -2
-    )
+    t = np.zeros(r.shape + (3,))
+    t[..., 0, 1], t[..., 0, 2] = r[..., 2], -r[..., 1]
+    t[..., 1, 0], t[..., 1, 2] = -r[..., 2], r[..., 0]
+    t[..., 2, 0], t[..., 2, 1] = r[..., 1], -r[..., 0]
+    return t
 
 
 def mount_point_displacement(x_cg: np.ndarray, theta_cg: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -61,14 +61,17 @@ def relative_displacement_operator(r: np.ndarray, phi_point: np.ndarray) -> np.n
 
     Parameters
     ----------
-    r : ndarray, shape (3,)
-        Mount offset [m].
-    phi_point : ndarray, shape (3, n_modes)
-        Foundation mode shapes at the mount's attachment point.
+    r : ndarray, shape (..., 3)
+        Mount offset(s) [m].
+    phi_point : ndarray, shape (..., 3, n_modes)
+        Foundation mode shapes at the mount's attachment point(s).
 
     Returns
     -------
-    ndarray, shape (3, n_modes + 6)
+    ndarray, shape (..., 3, n_modes + 6)
         DOF order of Eq. (11): foundation modal coordinates, then x_cg, θ_cg.
     """
-    return np.hstack([-phi_point, np.eye(3), transformation_matrix(r)])
+    phi_point = np.asarray(phi_point, float)
+    t = transformation_matrix(r)
+    eye = np.broadcast_to(np.eye(3), t.shape)
+    return np.concatenate([-phi_point, eye, t], axis=-1)

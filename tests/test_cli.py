@@ -1,0 +1,95 @@
+"""The command line end to end (subprocess, as a user runs it)."""
+
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from tests.test_scenario import inline
+
+ROOT = Path(__file__).resolve().parents[1]
+RIGID = ROOT / "scenarios" / "rigid.toml"
+
+
+def simmount(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "simmount.cli", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, timeout=300)
+
+
+def write_toml(path: Path, d: dict) -> Path:
+    def val(v):
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, dict):
+            return "{ " + ", ".join(f"{json.dumps(k)} = {val(x)}" for k, x in v.items()) + " }"
+        if isinstance(v, list):
+            return "[" + ", ".join(val(x) for x in v) + "]"
+        return repr(float(v)) if isinstance(v, float) else str(v)
+
+    lines = []
+    for k, v in d.items():
+        if not isinstance(v, (dict, list)) or (isinstance(v, list) and v and not isinstance(v[0], dict)):
+            lines.append(f"{json.dumps(k)} = {val(v)}")
+    for k, v in d.items():
+        if isinstance(v, dict):
+            lines.append(f"[{k}]")
+            lines += [f"{json.dumps(a)} = {val(b)}" for a, b in v.items()]
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            for item in v:
+                lines.append(f"[[{k}]]")
+                lines += [f"{json.dumps(a)} = {val(b)}" for a, b in item.items()]
+    path.write_text("\n".join(lines) + "\n")
+    assert tomllib.loads(path.read_text()) == d
+    return path
+
+
+def test_modes_json_keys():
+    r = simmount("modes", RIGID, "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert len(out["engine_rigid_hz"]) == 6 and out["foundation_hz"] == [] and len(out["coupled_hz"]) == 6
+    assert len(out["coupled"]["labels"]) == 6 and set(out["coupled"]["energy_share"]) >= {"z", "pitch", "foundation"}
+
+
+def test_frf_json_and_plots(tmp_path):
+    sc = write_toml(tmp_path / "inline.toml", inline())
+    r = simmount("frf", sc, "--rpm", "600:6000:100", "--json", "--plot", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert len(out["rpm"]) == 55
+    assert set(out["mount_force_N"]) == {"mount1", "mount2", "mount3"}
+    assert len(out["response_disp_m"]["passenger_centre"]) == 55
+    assert set(out["rigid"]) >= {"mount_force_N", "response_disp_m"}
+    pngs = sorted((tmp_path / "logs").glob("*.png"))
+    assert len(pngs) == 2 and all(p.read_bytes()[:4] == b"\x89PNG" for p in pngs)
+    # a second run writes new files, never over the first ones
+    before = {p: p.stat().st_mtime_ns for p in pngs}
+    assert simmount("frf", sc, "--rpm", "600:1000:200", "--plot", cwd=tmp_path).returncode == 0
+    assert len(list((tmp_path / "logs").glob("*.png"))) == 4
+    assert all(p.stat().st_mtime_ns == t for p, t in before.items())
+
+
+def test_text_tables():
+    r = simmount("frf", RIGID, "--rpm", "600:6000:200")
+    assert r.returncode == 0 and "peak |F| flexible [N]" in r.stdout
+    r = simmount("modes", RIGID)
+    assert r.returncode == 0 and "kinetic-energy share" in r.stdout
+
+
+@pytest.mark.parametrize("args,words", [
+    (["frf", "{bad}"], "engine.mass_kg: is -1"),
+    (["frf", RIGID, "--rpm", "900:600:10"], "--rpm: is start=900"),
+    (["modes", "/nonexistent/x.toml"], "does not exist"),
+])
+def test_bad_input_exits_2_without_traceback(tmp_path, args, words):
+    d = tomllib.loads(RIGID.read_text())
+    d["engine"]["mass_kg"] = -1.0
+    bad = write_toml(tmp_path / "bad.toml", d)
+    r = simmount(*[str(bad) if a == "{bad}" else a for a in args])
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr and words in r.stderr
