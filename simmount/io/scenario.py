@@ -31,6 +31,8 @@ class MountDesign:
 
     shape_factor: float
     diameter: float
+    incline_axis: np.ndarray | None = None
+    incline_deg: float | None = None
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,7 @@ class Scenario:
     mount_design: dict = field(default_factory=dict)
     sections: dict = field(default_factory=dict)
     mount_extras: dict = field(default_factory=dict)
+    source: dict = field(default_factory=dict)
 
 
 def parse_rpm_range(text: str, file="<command line>", where="--rpm") -> np.ndarray:
@@ -133,25 +136,27 @@ def _rubber(t: Table) -> Rubber:
     return r
 
 
-def _rotation(t: Table) -> np.ndarray:
+def _rotation(t: Table) -> tuple:
+    """(rotation matrix, incline axis or None, incline angle [deg] or None)."""
     if t.has("rotation"):
         if t.has("incline_deg"):
             raise t.error("rotation", "given together with incline_deg", "one of the two")
         r = t.array("rotation", (3, 3))
         if not np.allclose(r.T @ r, np.eye(3), atol=1e-6) or np.linalg.det(r) < 0:
             raise t.error("rotation", "is not a proper rotation matrix", "orthonormal columns with det = +1")
-        return r
-    angle = np.radians(t.float("incline_deg", 0.0, lo=-90.0, hi=90.0))
+        return r, None, None
+    angle_deg = t.float("incline_deg", 0.0, lo=-90.0, hi=90.0)
+    angle = np.radians(angle_deg)
     axis = t.array("incline_axis", (3,), default=[1.0, 0.0, 0.0])
     if np.linalg.norm(axis) == 0:
         raise t.error("incline_axis", "is the zero vector", "a direction, e.g. [1, 0, 0]")
-    return axis_angle_rotation(axis, angle)
+    return axis_angle_rotation(axis, angle), axis / np.linalg.norm(axis), angle_deg
 
 
 def _mount(t: Table, rubber: Rubber | None, design: dict, extras: dict) -> Mount:
     name = t.str("name")
     offset = t.array("offset_m", (3,))
-    rot = _rotation(t)
+    rot, axis, angle_deg = _rotation(t)
     if t.has("stiffness_N_per_m"):
         if t.has("shape_factor") or t.has("diameter_m"):
             raise t.error("stiffness_N_per_m", "given together with shape_factor/diameter_m", "one of the two")
@@ -164,7 +169,7 @@ def _mount(t: Table, rubber: Rubber | None, design: dict, extras: dict) -> Mount
             raise t.error("shape_factor", "needs a [rubber] table", "a [rubber] table with shear_modulus_Pa")
         k = disc_stiffness(rubber, s, d)
         c = disc_damping(rubber, k)
-        design[name] = MountDesign(s, d)
+        design[name] = MountDesign(s, d, axis, angle_deg)
     point = t.str("foundation_point", name)
     if t.has("nonlinear"):
         extras[name] = t.table("nonlinear")
@@ -220,11 +225,27 @@ def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
         n = t.int("n_modes", 24, lo=1)
         corr = t.str("correction", "none", choices=("none", "residual"))
         f = reduce_structure(fe, n_modes=n, correction=corr)
+    if t.has("mode_freq_hz"):
+        f = _retune(t, f)
     if t.has("damping_ratio") and kind in ("structure", "file"):
         zeta = t.float("damping_ratio", nonneg=True)
         f = Foundation(f.freq_hz, f.modal_mass, np.full(f.n_modes, zeta), f.point_names, f.points, f.phi, f.mode_names)
     t.done()
     return f, tuple(resp_pos)
+
+
+def _retune(t: Table, f: Foundation) -> Foundation:
+    """Apply ``mode_freq_hz = { "<mode name>" = f }``: a mode (first whose name starts so) retuned,
+    shape and modal mass kept (the paper's case-3 design variable)."""
+    rt = t.table("mode_freq_hz")
+    names = [f.mode_name(k) for k in range(f.n_modes)]
+    for key in rt.keys():
+        hits = [k for k, n in enumerate(names) if n.lower().startswith(key.lower())]
+        if not hits:
+            raise rt.error(key, "names no foundation mode", "the start of one of " + ", ".join(repr(n) for n in names))
+        f = f.with_frequency(hits[0], rt.float(key, positive=True))
+    rt.done()
+    return f
 
 
 def _resolve(base: Path, name: str) -> Path:
@@ -293,7 +314,7 @@ def scenario_from_dict(data: dict, path) -> Scenario:
     sections = {k: top.table(k) for k in PASSED_ON if top.has(k)}
     top.done()
     system = MountSystem(engine, tuple(mounts), foundation, tuple(resp), zeta)
-    return Scenario(path, name, system, unbalance, speed, rubber, design, sections, extras)
+    return Scenario(path, name, system, unbalance, speed, rubber, design, sections, extras, data)
 
 
 def _check_mounts(top: Table, mounts) -> None:

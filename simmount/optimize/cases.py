@@ -1,0 +1,151 @@
+"""The paper's three cases (§V) and the Table 5 comparison."""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..io.scenario import Scenario
+from .objective import CASES, Problem, coupled_rz_max, evaluate
+from .problem import build_problem, search_settings
+from .search import SearchResult, global_search, nelder_mead
+from .variables import TABLE3
+
+
+@dataclass(frozen=True)
+class OptimizationResult:
+    """One case optimised.
+
+    Attributes
+    ----------
+    case : int
+    method : str
+    initial, final : dict
+        Table 3 values (and ``f_fb`` in case 3) [m, deg, -, Hz].
+    objective_initial_m, objective_final_m : float
+        |RZ|max in the coupled model (how every case is judged, Table 5) [m].
+    design_objective_initial, design_objective_final : float
+        Eq. (15) in the model the case optimises (case 1: rigid-foundation forces) [m].
+    feasible : bool
+    constraints : dict
+        Final ``{"<load case>/<mount>/<kind>": (g, value)}``.
+    evaluations : int
+    wall_s : float
+    history : ndarray
+        Best Eq. (15) value per iteration.
+    message : str
+    """
+
+    case: int
+    method: str
+    initial: dict
+    final: dict
+    objective_initial_m: float
+    objective_final_m: float
+    design_objective_initial: float
+    design_objective_final: float
+    feasible: bool
+    constraints: dict
+    evaluations: int
+    wall_s: float
+    history: np.ndarray
+    message: str
+
+    @property
+    def reduction_pct(self) -> float:
+        return 100.0 * (self.objective_initial_m - self.objective_final_m) / self.objective_initial_m
+
+    def to_json(self) -> dict:
+        return {
+            "case": self.case, "description": CASES[self.case], "method": self.method,
+            "objective_initial_m": self.objective_initial_m, "objective_final_m": self.objective_final_m,
+            "reduction_pct": self.reduction_pct, "feasible": self.feasible,
+            "design_objective_initial_m": self.design_objective_initial,
+            "design_objective_final_m": self.design_objective_final,
+            "variables": self.final, "initial_variables": self.initial,
+            "evaluations": self.evaluations, "wall_s": self.wall_s,
+            "worst_constraint": _worst(self.constraints), "history": self.history.tolist(), "message": self.message,
+        }
+
+
+def _worst(g: dict) -> dict:
+    if not g:
+        return {}
+    k = max(g, key=lambda key: g[key][0])
+    return {"name": k, "g": g[k][0], "value": g[k][1]}
+
+
+def optimize_problem(problem: Problem, case: int, method: str = "nelder-mead", settings: dict | None = None,
+                     progress=None) -> OptimizationResult:
+    """Minimise Eq. (15) for ``problem`` and judge the optimum in the coupled model."""
+    settings = settings or {"max_evaluations": 20000, "global": {}}
+    space = problem.space
+
+    def fun(u):
+        return evaluate(problem, space.from_unit(u)).total
+
+    u0 = space.to_unit(space.initial)
+    if method == "nelder-mead":
+        r: SearchResult = nelder_mead(fun, u0, max_evaluations=settings["max_evaluations"], progress=progress)
+    elif method == "global":
+        r = global_search(fun, u0, progress=progress, **settings["global"])
+    else:
+        raise ValueError(f"unknown method {method!r}")
+    x = space.from_unit(r.x_unit)
+    e0, e1 = evaluate(problem, space.initial), evaluate(problem, x)
+    return OptimizationResult(
+        case, method, space.as_dict(space.initial), space.as_dict(x), coupled_rz_max(problem, space.initial),
+        coupled_rz_max(problem, x), e0.total, e1.total, e1.feasible, e1.constraints, r.evaluations + 2, r.wall_s,
+        r.history, r.message,
+    )
+
+
+def run_case(sc: Scenario, case: int, method: str = "nelder-mead", progress=None) -> tuple:
+    """(Problem, OptimizationResult) of one of the paper's cases on a scenario."""
+    problem = build_problem(sc, case)
+    return problem, optimize_problem(problem, case, method, search_settings(sc), progress)
+
+
+def optimal_scenario_dict(sc: Scenario, result: OptimizationResult) -> dict:
+    """The scenario's TOML data with the optimal design written into its mounts (and foundation)."""
+    d = copy.deepcopy(sc.source)
+    v = result.final
+    names = [m.name for m in sc.system.mounts]
+    problem_mounts = sc.sections["optimize"].data.get("mounts", ["mount1", "mount2", "mount3"])
+    offsets = {1: [-v["x1"], 0.0, -v["z1"]], 2: [v["x2"], v["y2"], -v["b"]], 3: [v["x2"], -v["y3"], -v["b"]]}
+    for i, name in enumerate(problem_mounts, start=1):
+        m = d["mounts"][names.index(name)]
+        m["offset_m"] = [float(a) for a in offsets[i]]
+        m["incline_deg"] = float(v[f"alpha{i}"])
+        m["shape_factor"] = float(v[f"S{i}"])
+        m["diameter_m"] = float(v[f"d{i}"])
+    if "f_fb" in v:
+        fb = sc.sections["optimize"].data.get("front_bending_mode", "Front bending")
+        d["foundation"].setdefault("mode_freq_hz", {})[fb] = float(v["f_fb"])
+    d["name"] = f"{sc.name}-optimum-case{result.case}"
+    d["description"] = f"optimum of case {result.case} ({CASES[result.case]}), {result.method}, from {sc.path.name}"
+    return d
+
+
+def table5_text(results) -> str:
+    """A Table 5-style comparison: variables, objective, reduction, feasibility, cost."""
+    cols = ["initial"] + [f"case {r.case}" + (" (global)" if r.method == "global" else "") for r in results]
+    lines = [f"{'variable':<12}" + "".join(f"{c:>16}" for c in cols)]
+    keys = [k for k, _ in TABLE3] + ["f_fb"]
+    units = dict(TABLE3) | {"f_fb": "Hz"}
+    init = results[0].initial
+    for k in keys:
+        row = [init.get(k)] + [r.final.get(k) for r in results]
+        if all(x is None for x in row[1:]) and k == "f_fb":
+            continue
+        fmt = (lambda x: f"{x:16.1f}") if units[k] == "deg" else (lambda x: f"{x:16.4f}")
+        lines.append(f"{k + ' [' + units[k] + ']':<12}" + "".join(fmt(x) if x is not None else f"{'-':>16}" for x in row))
+    lines.append(f"{'|RZ|max [m]':<12}{results[0].objective_initial_m:16.4e}"
+                 + "".join(f"{r.objective_final_m:16.4e}" for r in results))
+    lines.append(f"{'reduction %':<12}{0.0:16.1f}" + "".join(f"{r.reduction_pct:16.1f}" for r in results))
+    lines.append(f"{'feasible':<12}{'':>16}" + "".join(f"{str(r.feasible):>16}" for r in results))
+    lines.append(f"{'evaluations':<12}{'':>16}" + "".join(f"{r.evaluations:16d}" for r in results))
+    lines.append(f"{'wall [s]':<12}{'':>16}" + "".join(f"{r.wall_s:16.2f}" for r in results))
+    return "\n".join(lines)

@@ -1,0 +1,98 @@
+"""Search methods: bounded Nelder–Mead (the paper's fminsearch) and a global check.
+
+Both work on the unit cube of the normalised variables (`DesignSpace.to_unit`),
+so a simplex step means the same fraction of every variable's range, and
+bounds are never left: Nelder–Mead uses scipy's bound handling (points clipped
+into the box), differential evolution samples inside the box only.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Outcome of one search.
+
+    Attributes
+    ----------
+    x_unit : ndarray, shape (n,)
+        Best point in the unit cube.
+    f : float
+        Objective there.
+    evaluations : int
+    history : ndarray, shape (n_iter,)
+        Best objective after each iteration (convergence history).
+    wall_s : float
+    message : str
+    """
+
+    x_unit: np.ndarray
+    f: float
+    evaluations: int
+    history: np.ndarray
+    wall_s: float
+    message: str
+
+
+class _Counted:
+    def __init__(self, fun, progress=None):
+        self.fun, self.n, self.best, self.progress = fun, 0, np.inf, progress
+
+    def __call__(self, u):
+        self.n += 1
+        f = float(self.fun(u))
+        self.best = min(self.best, f)
+        if self.progress is not None and self.n % 50 == 0:
+            self.progress(self.n, self.best)
+        return f
+
+
+def nelder_mead(fun, u0, *, xatol=1e-4, fatol=1e-10, max_evaluations=20000, initial_step=0.1, progress=None) -> SearchResult:
+    """Bounded Nelder–Mead from ``u0`` in the unit cube (deterministic).
+
+    The initial simplex steps ``initial_step`` of each range from ``u0`` (towards the
+    interior near an upper bound), like fminsearch's 5 % steps but on the
+    normalised scale; the adaptive coefficients of Gao & Han (2012) suit n ≈ 15.
+    """
+    u0 = np.clip(np.asarray(u0, float), 0.0, 1.0)
+    n = u0.size
+    simplex = np.tile(u0, (n + 1, 1))
+    for i in range(n):
+        step = initial_step if u0[i] + initial_step <= 1.0 else -initial_step
+        simplex[i + 1, i] += step
+    f = _Counted(fun, progress)
+    hist = []
+    t0 = time.perf_counter()
+    res = scipy.optimize.minimize(
+        f, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n, callback=lambda xk: hist.append(f.best),
+        options=dict(initial_simplex=simplex, xatol=xatol, fatol=fatol, maxfev=max_evaluations, adaptive=True),
+    )
+    return SearchResult(np.clip(res.x, 0, 1), float(res.fun), f.n, np.array(hist), time.perf_counter() - t0,
+                        str(res.message))
+
+
+def global_search(fun, u0, *, seed=0, popsize=12, maxiter=150, progress=None) -> SearchResult:
+    """Differential evolution over the unit cube (seeded, so deterministic), then a
+    Nelder–Mead polish from its best point. ``u0`` joins the initial population."""
+    n = len(u0)
+    f = _Counted(fun, progress)
+    hist = []
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    init = scipy.stats.qmc.LatinHypercube(d=n, seed=rng).random(popsize * n)
+    init[0] = np.clip(u0, 0, 1)
+    de = scipy.optimize.differential_evolution(
+        f, [(0.0, 1.0)] * n, init=init, maxiter=maxiter, tol=1e-8, seed=seed, polish=False,
+        callback=lambda *a, **k: hist.append(f.best), updating="deferred", vectorized=False,
+    )
+    nm = nelder_mead(fun, de.x, initial_step=0.02)
+    hist += list(nm.history)
+    best = (nm.x_unit, nm.f) if nm.f <= de.fun else (de.x, float(de.fun))
+    return SearchResult(np.asarray(best[0]), float(best[1]), f.n + nm.evaluations, np.array(hist),
+                        time.perf_counter() - t0, f"DE: {de.message}; polish: {nm.message}")
