@@ -122,9 +122,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     o = sub.add_parser("optimize", help="optimal mount design, Eq. 15")
     o.add_argument("scenario", nargs="?")
-    o.add_argument("--case", type=int, choices=(1, 2, 3), default=2)
+    o.add_argument("--case", choices=("1", "2", "3", "all"), default="2",
+                   help="1: coupling neglected; 2: coupled; 3: coupled + front-bending frequency free; all: Table 5")
     o.add_argument("--method", choices=("nelder-mead", "global"), default="nelder-mead")
     o.add_argument("--json", action="store_true")
+    o.add_argument("--plot", action="store_true", help="write PNG figures into logs/")
     o.set_defaults(func=cmd_optimize)
     return p
 
