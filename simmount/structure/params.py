@@ -104,6 +104,9 @@ class AxleParams:
         rail's y) and the rail node above it [N/m].
     anti_roll : float
         Anti-roll bar, axle roll relative to frame roll [N m/rad].
+    windup : float
+        Axle wind-up (housing pitch relative to the frame), held by the leaf
+        springs / trailing links [N m/rad].
     tyre_half_track : float
         Lateral position of the tyre contact patches [m].
     tyre_k_vertical, tyre_k_longitudinal, tyre_k_lateral : float
@@ -118,6 +121,7 @@ class AxleParams:
     spring_k_longitudinal: float
     spring_k_lateral: float
     anti_roll: float
+    windup: float
     tyre_half_track: float
     tyre_k_vertical: float
     tyre_k_longitudinal: float
@@ -179,6 +183,7 @@ def _axle(t: Table) -> AxleParams:
         spring_k_longitudinal=t.float("spring_k_longitudinal_N_per_m", positive=True),
         spring_k_lateral=t.float("spring_k_lateral_N_per_m", positive=True),
         anti_roll=t.float("anti_roll_N_m_per_rad", nonneg=True),
+        windup=t.float("windup_N_m_per_rad", positive=True),
         tyre_half_track=t.float("tyre_half_track_m", positive=True),
         tyre_k_vertical=t.float("tyre_k_vertical_N_per_m", positive=True),
         tyre_k_longitudinal=t.float("tyre_k_longitudinal_N_per_m", positive=True),
@@ -198,7 +203,7 @@ def parse_structure(top: Table) -> StructureParams:
     """
     model = top.table("model")
     damping = model.float("damping_ratio", lo=0.0, hi=0.5)
-    n_el = model.int("elements_per_member", lo=1, hi=400)
+    n_el = model.int("elements_per_member", lo=1, hi=5000)
     model.done()
 
     mt = top.table("material")

@@ -1,0 +1,238 @@
+"""Calibration of the built-in structure to the paper's Table 1.
+
+Run::
+
+    python -m simmount.structure.calibrate [--structure scenarios/jeep_structure.toml] [--write]
+
+A handful of physical parameters (`KNOBS`), each bounded to a physically
+credible range around its prior, are fitted by `scipy.optimize.least_squares`
+on their logarithms. The residual of each Table 1 mode is ``ln(f_model /
+f_paper)`` for the model mode assigned to it by type (`match_table1`), plus a
+penalty ``0.3 (1 − similarity)`` when the assigned mode's type only partly
+fits. The fit runs in two stages (suspension / body / axle knobs on modes 1–10;
+then frame knobs on modes 11–24), each a differential-evolution search (the
+mode types switch discretely, so gradients alone get stuck) followed by a
+least-squares polish, then a joint polish; the best point over the whole
+table seen anywhere is kept. About 5 minutes on 2 cores. ``--write`` puts the
+result into the TOML file in place (values only; comments are kept).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import scipy.optimize
+
+from .classify import TABLE1, classify_modes, match_table1
+from .eigen import lowest_modes
+from .frame import build_structure
+from .params import StructureParams, read_structure_params
+
+#: Default engine-mount attach points (vehicle axes, m): engine CG (-0.30, 0, 0.70)
+#: plus the Table 3 initial offsets of the default scenario. The rail stations
+#: depend on them, so the calibration uses the same points as the default scenario.
+DEFAULT_ATTACH_POINTS = {
+    "mount1": np.array([-0.907, 0.0, 0.441]),
+    "mount2": np.array([-0.22, 0.2096, 0.545]),
+    "mount3": np.array([-0.22, -0.2325, 0.545]),
+}
+#: Passenger-compartment centre of the default scenario [m].
+DEFAULT_RESPONSE_POINTS = {"passenger_centre": np.array([-1.50, 0.0, 1.05])}
+
+# (TOML section, key, array index or None, lower bound, upper bound, stage) in SI units.
+KNOBS = (
+    ("front_axle", "spring_k_vertical_N_per_m", None, 1.5e4, 8.0e4, "A"),
+    ("rear_axle", "spring_k_vertical_N_per_m", None, 1.5e4, 8.0e4, "A"),
+    ("front_axle", "anti_roll_N_m_per_rad", None, 1.0e3, 2.0e5, "A"),
+    ("rear_axle", "anti_roll_N_m_per_rad", None, 1.0e3, 2.0e5, "A"),
+    ("front_axle", "tyre_k_vertical_N_per_m", None, 1.5e5, 4.0e5, "A"),
+    ("rear_axle", "tyre_k_vertical_N_per_m", None, 1.5e5, 4.0e5, "A"),
+    ("front_axle", "tyre_k_lateral_N_per_m", None, 1.0e5, 3.0e6, "A"),
+    ("rear_axle", "tyre_k_lateral_N_per_m", None, 1.0e5, 3.0e6, "A"),
+    ("front_axle", "tyre_k_longitudinal_N_per_m", None, 1.0e5, 3.0e6, "A"),
+    ("rear_axle", "tyre_k_longitudinal_N_per_m", None, 1.0e5, 3.0e6, "A"),
+    ("front_axle", "mass_kg", None, 80.0, 180.0, "A"),
+    ("rear_axle", "mass_kg", None, 90.0, 200.0, "A"),
+    ("front_axle", "radius_of_gyration_m", 0, 0.35, 0.70, "A"),
+    ("rear_axle", "radius_of_gyration_m", 0, 0.35, 0.70, "A"),
+    ("body", "mount_k_vertical_N_per_m", None, 3.0e5, 1.0e7, "A"),
+    ("body", "mount_k_shear_N_per_m", None, 1.0e5, 5.0e6, "A"),
+    ("body", "radius_of_gyration_m", 0, 0.45, 0.80, "A"),
+    ("body", "radius_of_gyration_m", 1, 0.70, 1.40, "A"),
+    ("body", "radius_of_gyration_m", 2, 0.80, 1.50, "A"),
+    ("frame.rail_front", "i_y_m4", None, 5.0e-7, 2.0e-5, "B"),
+    ("frame.rail_mid", "i_y_m4", None, 5.0e-7, 2.0e-5, "B"),
+    ("frame.rail_rear", "i_y_m4", None, 5.0e-7, 2.0e-5, "B"),
+    ("frame.rail_front", "j_m4", None, 2.0e-7, 2.0e-5, "B"),
+    ("frame.rail_mid", "j_m4", None, 2.0e-7, 2.0e-5, "B"),
+    ("frame.rail_rear", "j_m4", None, 2.0e-7, 2.0e-5, "B"),
+    ("frame.rail_front", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
+    ("frame.rail_front", "nsm_kg_per_m", None, 2.0, 60.0, "B"),
+    ("frame.rail_rear", "nsm_kg_per_m", None, 2.0, 60.0, "B"),
+)
+
+_FIELD = {  # TOML key -> dataclass attribute
+    "spring_k_vertical_N_per_m": "spring_k_vertical", "anti_roll_N_m_per_rad": "anti_roll",
+    "tyre_k_vertical_N_per_m": "tyre_k_vertical", "tyre_k_lateral_N_per_m": "tyre_k_lateral",
+    "tyre_k_longitudinal_N_per_m": "tyre_k_longitudinal", "mass_kg": "mass",
+    "radius_of_gyration_m": "radius_of_gyration", "mount_k_vertical_N_per_m": "mount_k_vertical",
+    "mount_k_shear_N_per_m": "mount_k_shear", "i_y_m4": "i_y", "i_z_m4": "i_z", "j_m4": "j",
+    "nsm_kg_per_m": "nsm",
+}
+
+
+def get_knob(p: StructureParams, knob) -> float:
+    sec, key, idx = knob[:3]
+    obj = _owner(p, sec)
+    v = getattr(obj, _FIELD[key])
+    return float(v[idx]) if idx is not None else float(v)
+
+
+def _owner(p, sec):
+    obj = p
+    for part in sec.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def set_knobs(p: StructureParams, values) -> StructureParams:
+    """Copy of ``p`` with every `KNOBS` entry set to ``values`` (SI)."""
+    for knob, v in zip(KNOBS, values):
+        sec, key, idx = knob[:3]
+        parts = sec.split(".")
+        chain = [p]
+        for part in parts:
+            chain.append(getattr(chain[-1], part))
+        attr = _FIELD[key]
+        if idx is None:
+            new = replace(chain[-1], **{attr: float(v)})
+        else:
+            arr = np.array(getattr(chain[-1], attr), float)
+            arr[idx] = v
+            new = replace(chain[-1], **{attr: arr})
+        for parent, part in zip(reversed(chain[:-1]), reversed(parts)):
+            new = replace(parent, **{part: new})
+        p = new
+    return p
+
+
+def evaluate(p: StructureParams, n_search: int = 40) -> tuple:
+    """Model modes, types and the Table 1 assignment for parameters ``p``."""
+    fe = build_structure(p, DEFAULT_ATTACH_POINTS, DEFAULT_RESPONSE_POINTS)
+    f, phi = lowest_modes(fe.k, fe.m, n_search)
+    types = classify_modes(fe, phi)
+    return f, types, match_table1(f, types)
+
+
+def residuals(p: StructureParams, rows=None) -> np.ndarray:
+    """ln(f_model / f_paper) per Table 1 row, then 0.3 (1 − type similarity) per row."""
+    f, types, match = evaluate(p)
+    rows = range(len(TABLE1)) if rows is None else rows
+    r1, r2 = [], []
+    for i in rows:
+        _, j, s = match[i]
+        r1.append(np.log(f[j] / TABLE1[i][2]) if s > 0 else 1.0)
+        r2.append(0.3 * (1.0 - s))
+    return np.array(r1 + r2)
+
+
+def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verbose: bool = True) -> StructureParams:
+    """Fit `KNOBS` to Table 1 (two stages and a joint polish). Returns the calibrated parameters."""
+    lo = np.log([k[3] for k in KNOBS])
+    hi = np.log([k[4] for k in KNOBS])
+    x = np.log(np.clip([max(get_knob(p, k), 1e-9) for k in KNOBS], np.exp(lo) * 1.0001, np.exp(hi) * 0.9999))
+    stages = (("A", list(range(10))), ("B", list(range(10, len(TABLE1)))), ("AB", None))
+    best = {"cost": float(np.sum(residuals(set_knobs(p, np.exp(x))) ** 2)), "x": x.copy()}
+    for name, rows in stages:
+        free = [i for i, k in enumerate(KNOBS) if k[5] in name]
+
+        def fun(z, free=free, rows=rows):
+            xx = best["x"].copy()
+            xx[free] = z
+            r = residuals(set_knobs(p, np.exp(xx)), None)
+            cost = float(np.sum(r**2))
+            if cost < best["cost"]:  # keep the best full-table point seen by any stage
+                best["cost"], best["x"] = cost, xx
+            if rows is None:
+                return r
+            return r[np.concatenate([rows, np.asarray(rows) + len(TABLE1)])]
+
+        x = best["x"].copy()
+        t0 = time.time()
+        if name in ("A", "B"):
+            # mode types switch discretely with the frame sections: a global, derivative-free search first
+            de = scipy.optimize.differential_evolution(
+                lambda z: float(np.sum(fun(z) ** 2)), list(zip(lo[free], hi[free])), x0=x[free],
+                popsize=8, maxiter=de_maxiter, tol=1e-6, seed=1, polish=False)
+            x[free] = de.x
+            if verbose:
+                print(f"stage {name} (differential evolution): cost {de.fun / 2:.4g}, {de.nfev} evaluations, "
+                      f"{time.time() - t0:.0f} s", file=sys.stderr)
+            t0 = time.time()
+        sol = scipy.optimize.least_squares(fun, x[free], bounds=(lo[free], hi[free]), diff_step=0.02,
+                                           max_nfev=max_nfev, x_scale=1.0)
+        if verbose:
+            print(f"stage {name}: cost {sol.cost:.4g}, {sol.nfev} evaluations, {time.time() - t0:.0f} s; "
+                  f"best full-table cost {best['cost'] / 2:.4g}", file=sys.stderr)
+    return set_knobs(p, np.exp(best["x"]))
+
+
+def _format_value(v) -> str:
+    if isinstance(v, np.ndarray):
+        return "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
+    return f"{v:.4g}" if abs(v) < 1e-3 or abs(v) >= 1e4 else f"{v:.4f}".rstrip("0").rstrip(".")
+
+
+def write_knobs(path, p: StructureParams) -> None:
+    """Rewrite the `KNOBS` values of ``p`` into the TOML at ``path`` (comments kept)."""
+    lines = Path(path).read_text().splitlines(keepends=True)
+    section = ""
+    wanted = {}
+    for knob in KNOBS:
+        sec, key, idx = knob[:3]
+        obj = _owner(p, sec)
+        wanted[(sec, key)] = np.asarray(getattr(obj, _FIELD[key]), float) if idx is not None else get_knob(p, knob)
+    out = []
+    for line in lines:
+        m = re.match(r"\s*\[+([^\]]+)\]+", line)
+        if m:
+            section = m.group(1).strip()
+        m = re.match(r"(\s*)([A-Za-z0-9_]+)(\s*=\s*)([^#\n]*?)(\s*)(#.*)?$", line.rstrip("\n"))
+        if m and (section, m.group(2)) in wanted:
+            v = wanted[(section, m.group(2))]
+            comment = m.group(6) or ""
+            text = f"{m.group(1)}{m.group(2)}{m.group(3)}{_format_value(v)}"
+            line = f"{text:<33} {comment}\n" if comment else text + "\n"
+        out.append(line)
+    Path(path).write_text("".join(out))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m simmount.structure.calibrate", description=__doc__.split("\n")[0])
+    ap.add_argument("--structure", default=str(Path(__file__).resolve().parents[2] / "scenarios" / "jeep_structure.toml"))
+    ap.add_argument("--write", action="store_true", help="write the calibrated values into the TOML file")
+    ap.add_argument("--max-nfev", type=int, default=60, help="function evaluations per least-squares stage")
+    ap.add_argument("--de-maxiter", type=int, default=25, help="generations of the frame-stage global search")
+    args = ap.parse_args(argv)
+    from .report import format_table1, table1_rows
+
+    p = read_structure_params(args.structure)
+    p = calibrate(p, args.max_nfev, args.de_maxiter)
+    fe = build_structure(p, DEFAULT_ATTACH_POINTS, DEFAULT_RESPONSE_POINTS)
+    print(format_table1(table1_rows(fe)))
+    for knob in KNOBS:
+        print(f"{knob[0]}.{knob[1]}" + (f"[{knob[2]}]" if knob[2] is not None else "") + f" = {get_knob(p, knob):.4g}")
+    if args.write:
+        write_knobs(args.structure, p)
+        print(f"written to {args.structure}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

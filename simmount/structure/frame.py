@@ -1,0 +1,325 @@
+"""Assembly of the body-on-frame vehicle structure (sparse K and M).
+
+Components and DOFs
+-------------------
+* Frame: two side rails along x and cross-members, 3D beam elements
+  (`simmount.structure.beam`), 6 DOFs per node. Rail stations (nodes every
+  model has) are the rail ends, cross-members, zone boundaries, body-mount and
+  axle positions and the x of every attach point; each interval between
+  stations is split into ``elements_per_member`` elements.
+* Engine-mount brackets: each named attach point is joined to the nearest
+  frame node by one stiff bracket beam (or is that node when they coincide).
+* Body (passenger compartment) and the two axles: rigid bodies, 6 DOFs each at
+  their CG, appended after the frame DOFs.
+* Springs (zero-length, diagonal in vehicle axes): body mounts between rail
+  nodes and the body, suspension springs between rail nodes and the axles,
+  tyres between the axles' contact patches and ground, anti-roll bars and
+  axle wind-up as rotational springs on axle roll / pitch relative to the frame.
+
+Response points (the passenger-compartment centre) ride on the rigid body.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..kinematics import transformation_matrix
+from .beam import assemble_beams
+from .params import StructureParams
+
+GROUPS = ("rail_front", "rail_mid", "rail_rear", "cross_member", "bracket")
+
+
+@dataclass(frozen=True)
+class StructureModel:
+    """Assembled FE model of the supporting structure.
+
+    Attributes
+    ----------
+    params : StructureParams
+    k, m : scipy.sparse.csr_matrix, shape (N, N)
+        Stiffness [N/m ...] and mass [kg ...], ground springs (tyres) included in ``k``.
+    k_ground : scipy.sparse.csr_matrix, shape (N, N)
+        The tyre part of ``k`` (removed by `without_ground`).
+    nodes : ndarray, shape (n_nodes, 3)
+        Frame and bracket node coordinates [m]; node i owns DOFs 6i … 6i+5.
+    elements : ndarray of int, shape (n_elem, 2)
+    element_group : ndarray of str, shape (n_elem,)
+        One of `GROUPS`.
+    rail_left, rail_right : ndarray of int, shape (n_rail,)
+        Rail nodes ordered front to rear (left y > 0, right y < 0).
+    body_dofs, front_axle_dofs, rear_axle_dofs : ndarray of int, shape (6,)
+        DOFs of the rigid bodies (x, y, z, θx, θy, θz at their CG).
+    attach_names : tuple of str
+    attach_points : ndarray, shape (n_attach, 3)
+    attach_dofs : ndarray of int, shape (n_attach, 3)
+        Translation DOFs of the node each attach point is.
+    response_names : tuple of str
+    response_points : ndarray, shape (n_resp, 3)
+    response_ops : ndarray, shape (n_resp, 3, N)
+        Displacement of each response point per DOF vector (rigid body kinematics).
+    damping_ratio : float
+        Modal damping of the structure [-].
+    """
+
+    params: StructureParams
+    k: sp.csr_matrix
+    m: sp.csr_matrix
+    k_ground: sp.csr_matrix
+    nodes: np.ndarray
+    elements: np.ndarray
+    element_group: np.ndarray
+    rail_left: np.ndarray
+    rail_right: np.ndarray
+    body_dofs: np.ndarray
+    front_axle_dofs: np.ndarray
+    rear_axle_dofs: np.ndarray
+    attach_names: tuple
+    attach_points: np.ndarray
+    attach_dofs: np.ndarray
+    response_names: tuple
+    response_points: np.ndarray
+    response_ops: np.ndarray
+    damping_ratio: float
+
+    @property
+    def n_dof(self) -> int:
+        return int(self.k.shape[0])
+
+    @property
+    def n_frame_dof(self) -> int:
+        return 6 * self.nodes.shape[0]
+
+    def without_ground(self) -> "StructureModel":
+        """Copy with the tyres removed: a free–free structure (six rigid-body modes)."""
+        z = sp.csr_matrix(self.k_ground.shape)
+        return replace(self, k=(self.k - self.k_ground).tocsr(), k_ground=z)
+
+    def point_ops(self) -> tuple:
+        """Names and displacement operators of all named points, attach points first.
+
+        Returns
+        -------
+        names : tuple of str
+        points : ndarray, shape (n_points, 3) [m]
+        ops : ndarray, shape (n_points, 3, N)
+        """
+        n = self.n_dof
+        att = np.zeros((len(self.attach_names), 3, n))
+        for i, d in enumerate(self.attach_dofs):
+            att[i, np.arange(3), d] = 1.0
+        ops = np.concatenate([att, self.response_ops], axis=0)
+        pts = np.vstack([self.attach_points.reshape(-1, 3), self.response_points.reshape(-1, 3)])
+        return self.attach_names + self.response_names, pts, ops
+
+
+def rigid_point_operator(r: np.ndarray) -> np.ndarray:
+    """Displacement of a point at offset ``r`` from a rigid body's CG, shape (3, 6).
+
+    ``u_p = u_cg + θ × r = u_cg + T θ`` with T of Eq. (2) (`transformation_matrix`).
+    """
+    return np.hstack([np.eye(3), transformation_matrix(np.asarray(r, float))])
+
+
+class _SpringSet:
+    """Accumulates ``G^T K G`` terms from sparse displacement operators G (3 × N)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.rows, self.cols, self.vals = [], [], []
+
+    def add(self, dofs: np.ndarray, g: np.ndarray, kmat: np.ndarray) -> None:
+        """Spring with relative displacement ``g @ x[dofs]`` and stiffness ``kmat``.
+
+        Parameters
+        ----------
+        dofs : ndarray of int, shape (d,)
+        g : ndarray, shape (r, d)
+        kmat : ndarray, shape (r, r)
+        """
+        ke = g.T @ kmat @ g
+        rr, cc = np.meshgrid(dofs, dofs, indexing="ij")
+        self.rows.append(rr.ravel())
+        self.cols.append(cc.ravel())
+        self.vals.append(ke.ravel())
+
+    def matrix(self) -> sp.csr_matrix:
+        if not self.rows:
+            return sp.csr_matrix((self.n, self.n))
+        return sp.csr_matrix(
+            (np.concatenate(self.vals), (np.concatenate(self.rows), np.concatenate(self.cols))),
+            shape=(self.n, self.n),
+        )
+
+
+def _stations(params: StructureParams, attach_points: np.ndarray) -> np.ndarray:
+    f = params.frame
+    xs = [f.x_front, f.x_rear, *f.zone_x, *(x for x, _ in f.cross_members), *params.body.mount_x,
+          params.front_axle.x, params.rear_axle.x]
+    xs += [x for x in attach_points[:, 0] if f.x_rear < x < f.x_front]
+    xs = np.unique(np.round(np.asarray(xs, float), 9))[::-1]
+    return xs
+
+
+def build_structure(params: StructureParams, attach_points: dict, response_points: dict) -> StructureModel:
+    """Assemble the FE model.
+
+    Parameters
+    ----------
+    params : StructureParams
+    attach_points : dict of str → array_like, shape (3,)
+        Engine-mount attachment points in vehicle axes [m].
+    response_points : dict of str → array_like, shape (3,)
+        Points on the passenger compartment (rigid body) [m].
+
+    Returns
+    -------
+    StructureModel
+    """
+    f = params.frame
+    ne = f.elements_per_member
+    att_names = tuple(attach_points)
+    att_pts = np.array([np.asarray(attach_points[n], float) for n in att_names]).reshape(-1, 3)
+    res_names = tuple(response_points)
+    res_pts = np.array([np.asarray(response_points[n], float) for n in res_names]).reshape(-1, 3)
+
+    xs = _stations(params, att_pts)
+    # rail x grid: each station interval split into ne elements
+    grid = [xs[0]]
+    for a, b in zip(xs[:-1], xs[1:]):
+        grid.extend(a + (b - a) * np.arange(1, ne + 1) / ne)
+    grid = np.array(grid)
+    nr = grid.size
+    h, zr = f.rail_half_spacing, f.rail_z
+    nodes = [np.column_stack([grid, np.full(nr, h), np.full(nr, zr)]),
+             np.column_stack([grid, np.full(nr, -h), np.full(nr, zr)])]
+    left = np.arange(nr)
+    right = nr + np.arange(nr)
+    elements, groups, sections = [], [], []
+
+    def rail_section(xm):
+        if xm > f.zone_x[0]:
+            return "rail_front", f.rail_front
+        if xm < f.zone_x[1]:
+            return "rail_rear", f.rail_rear
+        return "rail_mid", f.rail_mid
+
+    for rail in (left, right):
+        for i in range(nr - 1):
+            g, s = rail_section(0.5 * (grid[i] + grid[i + 1]))
+            elements.append((rail[i], rail[i + 1]))
+            groups.append(g)
+            sections.append(s)
+
+    def station_index(x):
+        return int(np.argmin(np.abs(grid - x)))
+
+    n_nodes = 2 * nr
+    n_cm = 2 * max(1, (ne + 1) // 2)  # even, so a cross-member has a centre node
+    for xc, sec in f.cross_members:
+        i = station_index(xc)
+        ys = np.linspace(h, -h, n_cm + 1)[1:-1]
+        inner = np.column_stack([np.full(ys.size, grid[i]), ys, np.full(ys.size, zr)])
+        ids = [left[i], *range(n_nodes, n_nodes + ys.size), right[i]]
+        nodes.append(inner)
+        n_nodes += ys.size
+        for a, b in zip(ids[:-1], ids[1:]):
+            elements.append((a, b))
+            groups.append("cross_member")
+            sections.append(sec)
+    frame_nodes = np.vstack(nodes)
+
+    # engine-mount brackets
+    att_node = []
+    extra = []
+    for p in att_pts:
+        d = np.linalg.norm(frame_nodes - p, axis=1)
+        j = int(np.argmin(d))
+        if d[j] < 1e-6:
+            att_node.append(j)
+            continue
+        att_node.append(n_nodes + len(extra))
+        extra.append(p)
+        elements.append((j, n_nodes + len(extra) - 1))
+        groups.append("bracket")
+        sections.append(f.bracket)
+    all_nodes = np.vstack([frame_nodes, *([np.array(extra)] if extra else [])])
+    n_nodes = all_nodes.shape[0]
+
+    nf = 6 * n_nodes
+    body = nf + np.arange(6)
+    fax = nf + 6 + np.arange(6)
+    rax = nf + 12 + np.arange(6)
+    n = nf + 18
+    elements = np.array(elements, dtype=int).reshape(-1, 2)
+    kb, mb = assemble_beams(all_nodes, elements, sections, n)
+
+    # rigid-body masses
+    mr = sp.lil_matrix((n, n))
+    for dofs, mass, inertia in ((body, params.body.mass, params.body.inertia()),
+                                (fax, params.front_axle.mass, params.front_axle.inertia()),
+                                (rax, params.rear_axle.mass, params.rear_axle.inertia())):
+        blk = np.zeros((6, 6))
+        blk[:3, :3] = mass * np.eye(3)
+        blk[3:, 3:] = inertia
+        mr[np.ix_(dofs, dofs)] = blk
+    springs = _SpringSet(n)
+    ground = _SpringSet(n)
+
+    def node_t(i):
+        return 6 * i + np.arange(3)
+
+    # body mounts
+    b = params.body
+    kbm = np.diag([b.mount_k_shear, b.mount_k_shear, b.mount_k_vertical])
+    for xm in b.mount_x:
+        i = station_index(xm)
+        for rail in (left, right):
+            node = rail[i]
+            gb = rigid_point_operator(all_nodes[node] - b.cg)
+            springs.add(np.concatenate([node_t(node), body]), np.hstack([np.eye(3), -gb]), kbm)
+    # axles: springs, anti-roll bars, tyres
+    for ax, dofs in ((params.front_axle, fax), (params.rear_axle, rax)):
+        centre = np.array([ax.x, 0.0, ax.z])
+        i = station_index(ax.x)
+        ks = np.diag([ax.spring_k_longitudinal, ax.spring_k_lateral, ax.spring_k_vertical])
+        for rail in (left, right):
+            node = rail[i]
+            # zero-length spring + links at the rail node; seen from the axle the
+            # seat is 0.14 m above its centre, so links also hold axle wind-up
+            ga = rigid_point_operator(all_nodes[node] - centre)
+            springs.add(np.concatenate([node_t(node), dofs]), np.hstack([np.eye(3), -ga]), ks)
+        # roll of the frame at the axle: (w_left − w_right) / (2 h)
+        roll = np.array([[1.0, -1.0 / (2 * h), 1.0 / (2 * h)]])  # axle θx minus frame roll
+        springs.add(np.array([dofs[3], 6 * left[i] + 2, 6 * right[i] + 2]), roll, np.array([[ax.anti_roll]]))
+        # wind-up: leaf springs / trailing links hold the housing's pitch relative to the frame
+        wind = np.array([[1.0, -0.5, -0.5]])
+        springs.add(np.array([dofs[4], 6 * left[i] + 4, 6 * right[i] + 4]), wind, np.array([[ax.windup]]))
+        kt = np.diag([ax.tyre_k_longitudinal, ax.tyre_k_lateral, ax.tyre_k_vertical])
+        for side in (1.0, -1.0):
+            # tyre springs act at the contact patch (ground level), which also
+            # holds the axle housing in pitch (wheels not spinning: a parked vehicle)
+            gw = rigid_point_operator(np.array([0.0, side * ax.tyre_half_track, -ax.z]))
+            ground.add(dofs, gw, kt)
+
+    kg = ground.matrix()
+    k = (kb + springs.matrix() + kg).tocsr()
+    m = (mb + mr.tocsr()).tocsr()
+    k = ((k + k.T) * 0.5).tocsr()
+    m = ((m + m.T) * 0.5).tocsr()
+
+    resp = np.zeros((len(res_names), 3, n))
+    for j, p in enumerate(res_pts):
+        resp[j][:, body] = rigid_point_operator(p - b.cg)
+    att_dofs = np.array([6 * j + np.arange(3) for j in att_node], dtype=int).reshape(-1, 3)
+    return StructureModel(
+        params=params, k=k, m=m, k_ground=kg, nodes=all_nodes, elements=elements,
+        element_group=np.array(groups), rail_left=left, rail_right=right,
+        body_dofs=body, front_axle_dofs=fax, rear_axle_dofs=rax,
+        attach_names=att_names, attach_points=att_pts, attach_dofs=att_dofs,
+        response_names=res_names, response_points=res_pts, response_ops=resp,
+        damping_ratio=params.damping_ratio,
+    )
