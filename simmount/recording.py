@@ -1,0 +1,308 @@
+"""Rerun recording of a run-up: the only module that imports rerun.
+
+One ``.rrd`` per run with an embedded default blueprint. Layout (entity paths):
+
+* ``summary`` — markdown: scenario, solver settings, peaks, cross-checks; ``events`` — text log;
+* ``input/rpm``, ``input/force_z`` — speed [rpm] and F_z of Eq. (12) [N];
+* ``engine/translation`` [m], ``engine/rotation`` [rad] — x_cg, θ_cg;
+* ``mounts/<m>/force_global``, ``mounts/<m>/force_local`` (p, q, r) [N],
+  ``mounts/<m>/deflection_local``, ``mounts/<m>/deflection_global`` [m];
+* ``response/<p>/displacement`` [m], ``response/<p>/acceleration`` [m/s²];
+* ``foundation/modal`` — modal coordinates q_c;
+* ``envelope/<m>/runup`` (time and rpm) and ``envelope/<m>/core`` (rpm only) —
+  2nd-order run-up envelope beside |F|(rpm) of Eq. (14);
+* ``world/…`` — 3D: engine box on its transform (motion × ``display_scale``),
+  foundation drawn through its points deformed by Φ q_c × the same scale,
+  mount-force arrows [m per N stated in the view name].
+
+Timelines: ``time`` (duration, integer ns) and, when the speed never decreases,
+``rpm`` (integer sequence). Time series are logged columnar (`send_columns`);
+the file is finalised on `finish`, also after a fault or Ctrl-C, with the run
+marked complete or incomplete in the ``simmount`` recording property and the
+summary.
+"""
+
+from __future__ import annotations
+
+import uuid
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+SDK_VERSION = rr.__version__
+XYZ = ("x", "y", "z")
+PQR = ("p", "q", "r")
+
+
+def _ns(t) -> np.ndarray:
+    return np.round(np.asarray(t) * 1e9).astype("int64").astype("timedelta64[ns]")
+
+
+def blueprint(mount_names, response_names, display_scale: float, arrow_scale: float) -> rrb.Blueprint:
+    mount_tabs = [
+        rrb.TimeSeriesView(origin=f"mounts/{m}", name=f"mount {m}: force [N], deflection [m]") for m in mount_names
+    ]
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                rrb.Spatial3DView(origin="world", name=f"engine on mounts (motion ×{display_scale:.3g}, "
+                                                       f"force arrows {arrow_scale:.2g} m/N)"),
+                rrb.TextDocumentView(origin="summary", name="summary"),
+                row_shares=[3, 2],
+            ),
+            rrb.Vertical(
+                rrb.Tabs(*mount_tabs, rrb.TimeSeriesView(origin="engine", name="engine CG"),
+                         rrb.TimeSeriesView(origin="foundation", name="foundation modal coordinates"),
+                         rrb.TimeSeriesView(origin="input", name="speed and force")),
+                rrb.TimeSeriesView(origin="response", name="passenger compartment: displacement, acceleration"),
+                rrb.TimeSeriesView(origin="envelope", name="|F| per mount: run-up envelope and core (select rpm timeline)"),
+            ),
+            column_shares=[2, 3],
+        ),
+        rrb.TimePanel(timeline="time"),
+        collapse_panels=False,
+    )
+
+
+def _box_half_sizes(mass: float, inertia: np.ndarray) -> np.ndarray:
+    """Half sizes of the uniform box with the engine's mass and principal moments (drawing only)."""
+    i = np.sort(np.linalg.eigvalsh(inertia))[::-1]
+    # I_a = m (b² + c²)/12 ... solve for squared edges
+    s = 6.0 / mass * np.array([-i[0] + i[1] + i[2], i[0] - i[1] + i[2], i[0] + i[1] - i[2]])
+    return 0.5 * np.sqrt(np.clip(s, 1e-4, None))
+
+
+def _rotvec_to_quat(rv: np.ndarray) -> np.ndarray:
+    """Quaternions (x, y, z, w) of rotation vectors, shape (F, 3) → (F, 4)."""
+    ang = np.linalg.norm(rv, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        axis = np.where(ang[:, None] > 0, rv / ang[:, None], 0.0)
+    return np.column_stack([axis * np.sin(ang / 2)[:, None], np.cos(ang / 2)])
+
+
+class RunRecorder:
+    """Streams one run into a ``.rrd`` file.
+
+    Parameters
+    ----------
+    path : Path
+        The file (created or truncated).
+    system : MountSystem
+    name : str
+        Scenario name.
+    display_scale : float, optional
+        Motion magnification in the 3D view; default: chosen at the first chunk so
+        that the largest engine displacement shows as 5 cm.
+    """
+
+    def __init__(self, path, system, name: str, display_scale: float | None = None):
+        self.path = Path(path)
+        self.system = system
+        self.name = name
+        self.sdk_version = SDK_VERSION
+        self.rec = rr.RecordingStream("simmount", recording_id=str(uuid.uuid4()))
+        self.display_scale = display_scale
+        self.arrow_scale = None
+        self._last_frame_t = -np.inf
+        self._monotonic = True
+        self._finished = False
+        self._bp_logged = False
+
+    # -- setup -----------------------------------------------------------
+    def _open(self, scale: float, arrow: float) -> None:
+        s = self.system
+        bp = blueprint(s.mount_names, s.response_points, scale, arrow)
+        self.rec.save(self.path, default_blueprint=bp)
+        self._bp_logged = True
+        self.rec.send_property("simmount", rr.AnyValues(scenario=self.name, rerun_sdk=SDK_VERSION, complete=False,
+                                                        display_scale=scale, arrow_scale_m_per_N=arrow))
+        self._static_geometry()
+        self._static_series()
+
+    def log_static(self, settings_md: str, profile) -> None:
+        """Settings text and the speed profile's monotonicity (rpm timeline or not)."""
+        self._settings_md = settings_md
+        self._monotonic = bool(np.all(np.diff(profile.speed_rpm) >= 0)) and not profile.is_constant
+
+    def _static_series(self) -> None:
+        rec = self.rec
+        lines = lambda names: rr.SeriesLines(names=list(names), aggregation_policy="MinMax")  # noqa: E731
+        rec.log("input/rpm", lines(["rpm"]), static=True)
+        rec.log("input/force_z", lines(["F_z [N]"]), static=True)
+        rec.log("engine/translation", lines([f"x_cg {a} [m]" for a in XYZ]), static=True)
+        rec.log("engine/rotation", lines([f"θ_cg {a} [rad]" for a in XYZ]), static=True)
+        for m in self.system.mount_names:
+            rec.log(f"mounts/{m}/force_global", lines([f"F{a} [N]" for a in XYZ]), static=True)
+            rec.log(f"mounts/{m}/force_local", lines([f"F{a} [N]" for a in PQR]), static=True)
+            rec.log(f"mounts/{m}/deflection_local", lines([f"δ{a} [m]" for a in PQR]), static=True)
+            rec.log(f"mounts/{m}/deflection_global", lines([f"δ{a} [m]" for a in XYZ]), static=True)
+            rec.log(f"envelope/{m}/runup", lines([f"{m} run-up envelope [N]"]), static=True)
+            rec.log(f"envelope/{m}/core", lines([f"{m} |F| Eq. 14 [N]"]), static=True)
+        for p in self.system.response_points:
+            rec.log(f"response/{p}/displacement", lines([f"u{a} [m]" for a in XYZ]), static=True)
+            rec.log(f"response/{p}/acceleration", lines([f"a{a} [m/s²]" for a in XYZ]), static=True)
+            rec.log(f"envelope/{p}/runup_uz", lines([f"{p} |u_z| run-up [m]"]), static=True)
+            rec.log(f"envelope/{p}/core_uz", lines([f"{p} |u_z| Eq. 14 [m]"]), static=True)
+        n = self.system.foundation.n_modes
+        if n:
+            rec.log("foundation/modal", lines([f"q{k + 1} {self.system.foundation.mode_name(k)}" for k in range(n)]),
+                    static=True)
+        if hasattr(self, "_settings_md"):
+            rec.log("summary", rr.TextDocument(self._settings_md + "\n\n*running…*", media_type=rr.MediaType.MARKDOWN),
+                    static=True)
+
+    def _static_geometry(self) -> None:
+        s = self.system
+        e = s.engine
+        self.rec.log("world/engine/box", rr.Boxes3D(half_sizes=[_box_half_sizes(e.mass, e.inertia)],
+                                                    colors=[(120, 140, 200, 255)], fill_mode="MajorWireframe"),
+                     static=True)
+        self.rec.log("world/frame", rr.LineStrips3D.from_fields(radii=0.004, colors=[(90, 90, 90, 255)]), static=True)
+        self.rec.log("world/frame/points", rr.Points3D.from_fields(radii=0.01, labels=list(s.foundation.point_names)),
+                     static=True)
+        self.rec.log("world/mount_forces", rr.Arrows3D.from_fields(colors=[(220, 60, 60, 255)],
+                                                                  labels=list(s.mount_names)), static=True)
+        self.rec.log("world/engine/mount_points", rr.Points3D([m.offset for m in s.mounts], radii=0.015,
+                                                             labels=list(s.mount_names)), static=True)
+
+    # -- data --------------------------------------------------------------
+    def _indexes(self, t, rpm):
+        idx = [rr.TimeColumn("time", duration=_ns(t))]
+        if self._monotonic:
+            idx.append(rr.TimeColumn("rpm", sequence=np.round(rpm).astype("int64")))
+        return idx
+
+    def log_chunk(self, h, frames_per_s: float) -> None:
+        """Log one chunk of a `TimeHistory` (columnar) and its 3D frames."""
+        s = self.system
+        if not self._bp_logged:
+            scale = self.display_scale
+            if scale is None:
+                peak = float(np.max(np.abs(h.engine[:3]))) if h.n_samples else 0.0
+                scale = float(0.05 / peak) if peak > 0 else 1.0
+                scale = float(10 ** np.floor(np.log10(scale)))  # a round number the user can state
+            fmax = float(np.max(np.abs(h.mount_force))) if h.n_samples else 0.0
+            arrow = float(10 ** np.floor(np.log10(0.15 / fmax))) if fmax > 0 else 1e-3
+            self.display_scale, self.arrow_scale = scale, arrow
+            self._open(scale, arrow)
+        rec = self.rec
+        idx = self._indexes(h.time_s, h.rpm)
+        send = lambda path, y: rr.send_columns(path, indexes=idx, columns=rr.Scalars.columns(  # noqa: E731
+            scalars=np.ascontiguousarray(y)), recording=rec)
+        send("input/rpm", h.rpm)
+        send("input/force_z", h.force_z)
+        send("engine/translation", h.engine[:3].T)
+        send("engine/rotation", h.engine[3:].T)
+        for i, m in enumerate(s.mount_names):
+            send(f"mounts/{m}/force_global", h.mount_force[i].T)
+            send(f"mounts/{m}/force_local", h.mount_force_local[i].T)
+            send(f"mounts/{m}/deflection_local", h.mount_deflection_local[i].T)
+            send(f"mounts/{m}/deflection_global", h.mount_deflection[i].T)
+        for j, p in enumerate(s.response_points):
+            send(f"response/{p}/displacement", h.response_disp[j].T)
+            send(f"response/{p}/acceleration", h.response_acc[j].T)
+        if h.modal.shape[0]:
+            send("foundation/modal", h.modal.T)
+        self._log_frames(h, frames_per_s)
+
+    def _log_frames(self, h, fps: float) -> None:
+        s = self.system
+        f = s.foundation
+        dt = 1.0 / fps
+        pick = []
+        for k, t in enumerate(h.time_s):
+            if t >= self._last_frame_t + dt - 1e-12:
+                pick.append(k)
+                self._last_frame_t = t
+        if not pick:
+            return
+        pick = np.array(pick)
+        sc = self.display_scale
+        rec = self.rec
+        idx = self._indexes(h.time_s[pick], h.rpm[pick])
+        trans = s.engine.cg + sc * h.engine[:3, pick].T
+        quat = _rotvec_to_quat(sc * h.engine[3:, pick].T)
+        rr.send_columns("world/engine", indexes=idx, columns=rr.Transform3D.columns(translation=trans, quaternion=quat),
+                        recording=rec)
+        names = list(f.point_names)
+        mpts = [names.index(m.foundation_point) for m in s.mounts]
+        rpts = [names.index(p) for p in s.response_points]
+        nf = len(pick)
+        pts = np.broadcast_to(f.points, (nf,) + f.points.shape).copy()  # (F, p, 3)
+        if f.n_modes:
+            pts += sc * np.einsum("pik,kf->fpi", f.phi, h.modal[:, pick])
+        ring = mpts + mpts[:1]
+        strips = [pts[j, ring] for j in range(nf)]
+        spokes = [np.stack([pts[j, r], pts[j, m]]) for j in range(nf) for r in rpts for m in mpts]
+        per = 1 + len(rpts) * len(mpts)
+        all_strips = []
+        for j in range(nf):
+            all_strips.append(strips[j])
+            all_strips.extend(spokes[j * (per - 1):(j + 1) * (per - 1)])
+        rr.send_columns("world/frame", indexes=idx,
+                        columns=rr.LineStrips3D.columns(strips=all_strips).partition([per] * nf), recording=rec)
+        rr.send_columns("world/frame/points", indexes=idx,
+                        columns=rr.Points3D.columns(positions=pts.reshape(-1, 3)).partition([len(names)] * nf),
+                        recording=rec)
+        org = np.broadcast_to(s.engine.cg + np.array([m.offset for m in s.mounts]), (nf, len(s.mounts), 3))
+        vec = self.arrow_scale * np.transpose(h.mount_force[:, :, pick], (2, 0, 1))
+        rr.send_columns("world/mount_forces", indexes=idx,
+                        columns=rr.Arrows3D.columns(origins=org.reshape(-1, 3), vectors=vec.reshape(-1, 3)).partition(
+                            [len(s.mounts)] * nf), recording=rec)
+
+    def log_envelope(self, env: dict) -> None:
+        """Run-up envelope (time and rpm) beside the core's |F|(rpm) (rpm only)."""
+        if not self._bp_logged:
+            return
+        rec = self.rec
+        t_idx = self._indexes(env["time_s"], env["rpm"])
+        f_idx = [rr.TimeColumn("rpm", sequence=np.round(env["frf_rpm"]).astype("int64"))]
+        for i, m in enumerate(self.system.mount_names):
+            rr.send_columns(f"envelope/{m}/runup", indexes=t_idx,
+                            columns=rr.Scalars.columns(scalars=env["mount_envelope"][i]), recording=rec)
+            rr.send_columns(f"envelope/{m}/core", indexes=f_idx,
+                            columns=rr.Scalars.columns(scalars=env["frf_mount"][i]), recording=rec)
+        if env.get("response_envelope") is not None:
+            for j, p in enumerate(self.system.response_points):
+                rr.send_columns(f"envelope/{p}/runup_uz", indexes=t_idx,
+                                columns=rr.Scalars.columns(scalars=env["response_envelope"][j]), recording=rec)
+                rr.send_columns(f"envelope/{p}/core_uz", indexes=f_idx,
+                                columns=rr.Scalars.columns(scalars=env["frf_response"][j]), recording=rec)
+
+    def finish(self, summary_md: str, complete: bool) -> None:
+        """Write the summary, mark complete/incomplete and finalise the file (idempotent)."""
+        if self._finished:
+            return
+        if not self._bp_logged:
+            self.display_scale = self.display_scale or 1.0
+            self.arrow_scale = self.arrow_scale or 1e-3
+            self._open(self.display_scale, self.arrow_scale)
+        rec = self.rec
+        rec.log("summary", rr.TextDocument(summary_md, media_type=rr.MediaType.MARKDOWN), static=True)
+        rec.log("events", rr.TextLog("run complete" if complete else "run INCOMPLETE",
+                                     level="INFO" if complete else "ERROR"), static=True)
+        rec.send_property("simmount", rr.AnyValues(scenario=self.name, rerun_sdk=SDK_VERSION, complete=complete,
+                                                   display_scale=self.display_scale,
+                                                   arrow_scale_m_per_N=self.arrow_scale))
+        rr.disconnect(recording=rec)
+        self._finished = True
+
+
+def read_recording(path) -> dict:
+    """Read an ``.rrd`` back: ``{entity path: {component: list of arrays}, ...}`` plus
+    ``"__blueprint__": bool`` (a blueprint is embedded) and per-entity index columns
+    under the key ``"__index__:<timeline>"``. For tests and tools."""
+    from rerun.chunk import RrdReader
+
+    reader = RrdReader(str(path))
+    out: dict = {}
+    for chunk in reader.stream():
+        batch = chunk.to_record_batch() if hasattr(chunk, "to_record_batch") else chunk.to_arrow()
+        ent = chunk.entity_path if hasattr(chunk, "entity_path") else None
+        d = out.setdefault(str(ent), {})
+        for name, col in zip(batch.schema.names, batch.columns):
+            d.setdefault(name, []).append(col)
+    out["__blueprint__"] = len(reader.blueprints()) > 0
+    return out

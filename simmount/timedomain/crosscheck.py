@@ -1,0 +1,94 @@
+"""Cross-checks of a time-domain run against the frequency-domain core.
+
+* eigenfrequencies of the linearised Exudyn model vs `modes.coupled_modes`;
+* order tracking: the 2nd-order amplitude of each channel over each excitation
+  period (least-squares fit of a cos 2φ + b sin 2φ + c over the period, φ the
+  integrated crank angle), compared with |FRF| of Eq. (14) at the period's mean
+  speed — at constant speed this is the steady-state amplitude, in a run-up the
+  envelope;
+* the history against the independent state-space integration (`statespace`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import MountSystem
+
+
+def eig_rel_errors(freq_hz: np.ndarray, ref_hz: np.ndarray) -> np.ndarray:
+    """|f − f_ref| / f_ref per mode, both sorted ascending."""
+    a, b = np.sort(np.asarray(freq_hz)), np.sort(np.asarray(ref_hz))
+    if a.shape != b.shape:
+        raise ValueError(f"{a.size} eigenfrequencies against {b.size} reference ones")
+    return np.abs(a - b) / b
+
+
+@dataclass(frozen=True)
+class OrderTrack:
+    """2nd-order amplitude per excitation period.
+
+    Attributes
+    ----------
+    time_s, rpm : ndarray, shape (W,)
+        Window mean time [s] and mean engine speed [rpm].
+    amplitude : ndarray, shape (..., W), complex
+        Complex amplitude a − i b (phasor of Eq. 14's convention relative to e^{2iφ}).
+    """
+
+    time_s: np.ndarray
+    rpm: np.ndarray
+    amplitude: np.ndarray
+
+
+def order_track(time_s, phase, rpm, y, periods_per_window: int = 1) -> OrderTrack:
+    """Fit y ≈ Re(Y e^{2iφ}) + const over each window of whole excitation periods.
+
+    Parameters
+    ----------
+    time_s, phase, rpm : ndarray, shape (S,)
+        Sample times [s], crank angle φ [rad], speed [rpm].
+    y : ndarray, shape (..., S)
+        Channels.
+    """
+    t = np.asarray(time_s)
+    th = 2.0 * np.asarray(phase)
+    cyc = np.floor((th - th[0]) / (2 * np.pi * periods_per_window)).astype(int)
+    starts = np.flatnonzero(np.diff(cyc, prepend=cyc[0] - 1))
+    # drop the last, partial window
+    starts, last = starts[:-1], starts[-1]
+    cs, sn = np.cos(th[:last]), np.sin(th[:last])
+    yy = np.asarray(y)[..., :last]
+    red = lambda a: np.add.reduceat(a, starts, axis=-1)  # noqa: E731
+    n = red(np.ones_like(cs))
+    scc, sss, scs, sc, ss = red(cs * cs), red(sn * sn), red(cs * sn), red(cs), red(sn)
+    g = np.stack([np.stack([scc, scs, sc], -1), np.stack([scs, sss, ss], -1), np.stack([sc, ss, n], -1)], -2)
+    rhs = np.stack([red(yy * cs), red(yy * sn), red(yy)], -1)  # (..., W, 3)
+    coef = np.linalg.solve(np.broadcast_to(g, rhs.shape[:-1] + (3, 3)), rhs[..., None])[..., 0]
+    amp = coef[..., 0] - 1j * coef[..., 1]
+    return OrderTrack(red(t[:last]) / n, red(np.asarray(rpm)[:last]) / n, amp)
+
+
+def resonance_mask(freq_exc_hz, modes_hz, sweep_rate_hz_s: float, zeta: float) -> np.ndarray:
+    """True where the excitation is away from every coupled mode.
+
+    A window counts as near a resonance when |f − f_n| < max(3 √|ḟ|, 10 ζ f_n) +
+    2 % f_n: √|ḟ| is the frequency scale on which a swept resonance is distorted,
+    10 ζ f_n five half-power bandwidths for slow sweeps.
+    """
+    f = np.asarray(freq_exc_hz)[:, None]
+    fn = np.asarray(modes_hz)[None, :]
+    band = np.maximum(3.0 * np.sqrt(abs(sweep_rate_hz_s)), 10 * zeta * fn) + 0.02 * fn
+    return ~np.any(np.abs(f - fn) < band, axis=1)
+
+
+def rms_rel_error(y, ref, axis=-1) -> np.ndarray:
+    """RMS(y − ref) / RMS(ref) along `axis`."""
+    y, ref = np.asarray(y), np.asarray(ref)
+    return np.sqrt(np.mean((y - ref) ** 2, axis=axis) / np.mean(ref**2, axis=axis))
+
+
+def system_modal_zeta(system: MountSystem) -> float:
+    return float(system.modal_damping_ratio)

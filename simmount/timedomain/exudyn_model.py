@@ -1,0 +1,380 @@
+"""The Exudyn model of a `MountSystem`: the only module that imports exudyn.
+
+Built from the same `MountSystem` and `assemble()` matrices as the
+frequency-domain core, never from re-derived inputs:
+
+* engine: one ``ObjectRigidBody`` (mass, full inertia tensor about the CG, Tait–Bryan
+  node ``NodeRigidBodyRxyz`` — at zero rotation its angles are θ_cg of Eq. 5);
+* mounts: three scalar ``ObjectConnectorSpringDamper`` per mount, one along each
+  principal axis p, q, r (reference length ``SPRING_LENGTH_M``, no preload). The
+  engine-side marker sits at ``offset + L·n``, the foundation-side marker at the
+  mount point, so the spring's extension is n·(x_m − x_mc) to first order and its
+  linearisation is exactly k n nᵀ per axis, i.e. R diag(k) Rᵀ of Eq. (3). Without
+  user functions they run entirely in C++; nonlinear mounts use a symbolic
+  ``springForceUserFunction`` (see `nonlinear`);
+* foundation: one ``ObjectGenericODE2`` over one ``NodePoint`` per mount point plus a
+  ``NodeGenericODE2``, with the exact change of coordinates q_c = T [u_b; η],
+  T = [pinv(Φ_b), null(Φ_b)] (Φ_b: mode-shape rows of the mount points), so that
+  u_b are the physical displacements of the mount points. Rigid ground (no modes)
+  uses ``ObjectGround`` markers instead;
+* damping: "physical" puts the mount dampers in the connectors and the
+  foundation's modal damping TᵀD_gT in the GenericODE2; "modal" (the paper's
+  Eq. 14, ζ on every coupled mode) puts C = M U diag(2ζω) Uᵀ M
+  (`response.modal_damping_matrix`) mapped to Exudyn coordinates, Gᵀ C G, into the
+  GenericODE2's damping matrix, which then also spans the engine node;
+* forcing: one ``LoadForceVector`` (0, 0, F_z(t)) at the body point (−l_r, 0, 0) from
+  the CG, which gives F_z and M_y = l_r F_z of Eq. (13) in one load; F_z(t) is a
+  symbolic user function of the speed profile (Eq. 12, integrated crank phase).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.utilities import RigidBodyInertia
+
+from ..assembly import assemble
+from ..errors import SimulationError
+from ..excitation import Unbalance, second_order_force
+from ..model import MountSystem
+from ..modes import undamped_modes
+from ..response import modal_damping_matrix
+from .speed_profile import SpeedProfile
+
+esym = exu.symbolic
+
+SPRING_LENGTH_M = 1.0
+"""Reference length of the scalar mount springs [m]. The springs' geometric
+nonlinearity is O(|u_⊥|²/L) and O(L θ²): ~1e-9 m for the μm–0.1 mm motions here."""
+
+SOLVERS = {
+    "rk44": exu.DynamicSolverType.RK44,
+    "rk67": exu.DynamicSolverType.RK67,
+    "generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha,
+    "trapezoidal": exu.DynamicSolverType.TrapezoidalIndex2,
+}
+EXPLICIT = ("rk44", "rk67")
+ENGINE_NODE = "NodeRigidBodyRotVecLG"
+
+
+def version() -> str:
+    return exu.__version__
+
+
+@dataclass
+class ExudynModel:
+    """An assembled Exudyn system and the maps from its coordinates to Eq. (11)'s DOFs.
+
+    Attributes
+    ----------
+    mbs, sc : exudyn MainSystem and SystemContainer
+    g : ndarray, shape (N, n_exu)
+        Linear map from Exudyn ODE2 coordinates to the DOF vector {q_c; x_cg; θ_cg}.
+    t_found : ndarray, shape (n, n)
+        q_c = T z_f with z_f = [u_b; η].
+    connectors : list of list of ObjectIndex
+        ``connectors[i][a]``: mount i, principal axis a (p, q, r).
+    """
+
+    mbs: object
+    sc: object
+    system: MountSystem
+    damping: str
+    g: np.ndarray
+    t_found: np.ndarray
+    connectors: list
+    sensors: dict
+    keep_alive: list = field(default_factory=list)
+
+    @property
+    def n_coords(self) -> int:
+        return self.g.shape[1]
+
+
+def _interface_transform(phi_b: np.ndarray) -> np.ndarray:
+    """T = [pinv(Φ_b), null(Φ_b)], shape (n, n); Φ_b T = [I, 0]."""
+    n = phi_b.shape[1]
+    rank = np.linalg.matrix_rank(phi_b)
+    if rank < phi_b.shape[0]:
+        raise SimulationError(
+            f"the Exudyn model needs independent mode-shape rows at the mount points "
+            f"(rank {rank} < {phi_b.shape[0]} with {n} modes): use ≥ 3 modes per mount point"
+        )
+    return np.hstack([np.linalg.pinv(phi_b), scipy.linalg.null_space(phi_b)])
+
+
+def _force_function(unbalance: Unbalance, profile: SpeedProfile):
+    """Python closure F_z(t) written with exudyn.symbolic operations (Eq. 12)."""
+    c = float(second_order_force(unbalance, 1.0))
+    segs = profile.segments()
+    ramp = float(profile.ramp_s)
+
+    def fz(t):
+        # piecewise: ω = w0 + a (t − t0), φ = p0 + w0 (t − t0) + a (t − t0)²/2
+        expr = None
+        for t0, t1, w0, a, p0 in reversed(segs):
+            dt = t - float(t0)
+            w = float(w0) + float(a) * dt
+            ph = float(p0) + float(w0) * dt + 0.5 * float(a) * dt * dt
+            val = c * w * w * esym.cos(2.0 * ph)
+            expr = val if expr is None else esym.IfThenElse(t < float(t1), val, expr)
+        if ramp > 0:
+            s = 0.5 - 0.5 * esym.cos(np.pi / ramp * t)
+            expr = esym.IfThenElse(t < ramp, s * expr, expr)
+        return expr
+
+    return fz
+
+
+def build_model(
+    system: MountSystem,
+    unbalance: Unbalance,
+    profile: SpeedProfile,
+    damping: str = "modal",
+    nonlinear: dict | None = None,
+) -> ExudynModel:
+    """Build the Exudyn system of `system` under the forcing of `profile`.
+
+    Parameters
+    ----------
+    damping : {"modal", "physical"}
+        As in `response.harmonic_response`.
+    nonlinear : dict, optional
+        ``{mount name: MountNonlinearity}``; those mounts' connectors get a symbolic
+        spring-force user function (time domain only).
+    """
+    mats = assemble(system)
+    f = system.foundation
+    n = f.n_modes
+    nm = len(system.mounts)
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    keep = []
+
+    # engine ------------------------------------------------------------
+    e = system.engine
+    inertia = RigidBodyInertia(mass=e.mass, inertiaTensor=e.inertia, com=[0, 0, 0], inertiaTensorAtCOM=True)
+    n_eng = mbs.AddNode(getattr(eii, ENGINE_NODE)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
+    o_eng = mbs.AddObject(
+        eii.ObjectRigidBody(physicsMass=e.mass, physicsInertia=inertia.GetInertia6D(), physicsCenterOfMass=[0, 0, 0],
+                            nodeNumber=n_eng)
+    )
+    n_exu = 6
+
+    # foundation ----------------------------------------------------------
+    if n > 0:
+        phi_b = np.vstack([f.shape_at(m.foundation_point) for m in system.mounts])  # (3 nm, n)
+        tf = _interface_transform(phi_b)
+        nodes = []
+        for m in system.mounts:
+            nodes.append(mbs.AddNode(eii.NodePoint(referenceCoordinates=list(e.cg + m.offset))))
+        n_gen = n - 3 * nm
+        if n_gen > 0:
+            nodes.append(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=n_gen, referenceCoordinates=[0.0] * n_gen,
+                                                         initialCoordinates=[0.0] * n_gen,
+                                                         initialCoordinates_t=[0.0] * n_gen)))
+        n_exu += n
+    else:
+        tf = np.zeros((0, 0))
+        nodes = []
+        n_gen = 0
+        o_ground = mbs.AddObject(eii.ObjectGround())
+
+    # map Exudyn coordinates (engine 6, then z_f) -> DOFs {q_c; x_cg; θ_cg}
+    g = np.zeros((n + 6, n_exu))
+    g[:n, 6:] = tf
+    g[n:, :6] = np.eye(6)
+
+    if n > 0:
+        mg = np.diag(f.modal_mass)
+        kg = np.diag(f.modal_stiffness())
+        if damping == "physical":
+            dz = np.zeros((n_exu, n_exu))
+            dz[6:, 6:] = tf.T @ np.diag(2 * f.damping_ratio * f.omega * f.modal_mass) @ tf
+        else:
+            dz = None
+        big_m = np.zeros((n_exu, n_exu))
+        big_k = np.zeros((n_exu, n_exu))
+        big_m[6:, 6:] = tf.T @ mg @ tf
+        big_k[6:, 6:] = tf.T @ kg @ tf
+    if damping == "modal":
+        wn, u = undamped_modes(mats.m, mats.k)
+        cm = modal_damping_matrix(mats.m, u, wn, np.full(wn.shape, system.modal_damping_ratio))
+        dz = g.T @ cm @ g
+        if n == 0:
+            big_m = np.zeros((6, 6))
+            big_k = np.zeros((6, 6))
+    elif damping != "physical":
+        raise ValueError(f"damping must be 'modal' or 'physical', got {damping!r}")
+
+    if n > 0 or damping == "modal":
+        # GenericODE2 over its nodes in the order [engine?, interface nodes, generic node]
+        if damping == "modal":
+            node_list = [n_eng] + nodes
+            sel = np.arange(n_exu)
+        else:
+            node_list = nodes
+            sel = np.arange(6, n_exu)
+        ix = np.ix_(sel, sel)
+        kwargs = dict(nodeNumbers=node_list, massMatrix=exu.MatrixContainer(big_m[ix]),
+                      stiffnessMatrix=exu.MatrixContainer(big_k[ix]))
+        if dz is not None:
+            kwargs["dampingMatrix"] = exu.MatrixContainer(dz[ix])
+        mbs.AddObject(eii.ObjectGenericODE2(**kwargs))
+
+    # mounts ----------------------------------------------------------------
+    nonlinear = nonlinear or {}
+    L = SPRING_LENGTH_M
+    connectors = []
+    for i, m in enumerate(system.mounts):
+        if n > 0:
+            m_found = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nodes[i]))
+        else:
+            m_found = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_ground, localPosition=list(e.cg + m.offset)))
+        row = []
+        for a in range(3):
+            axis = m.rotation[:, a]
+            m_eng = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=list(m.offset + L * axis)))
+            d = float(m.damping[a]) if damping == "physical" else 0.0
+            kw = dict(markerNumbers=[m_found, m_eng], referenceLength=L, stiffness=float(m.stiffness[a]), damping=d)
+            oc = mbs.AddObject(eii.ObjectConnectorSpringDamper(**kw))
+            nl = nonlinear.get(m.name)
+            if nl is not None and nl.axes[a] is not None:
+                from .nonlinear import symbolic_spring_force
+
+                uf = CreateSymbolicUserFunction(
+                    mbs, symbolic_spring_force(nl.axes[a], esym), "springForceUserFunction", oc
+                )
+                keep.append(uf)
+                mbs.SetObjectParameter(oc, "springForceUserFunction", uf)
+            row.append(oc)
+        connectors.append(row)
+
+    # forcing (Eqs. 12–13) ----------------------------------------------------
+    m_load = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=[-unbalance.moment_arm, 0.0, 0.0]))
+    fz = _force_function(unbalance, profile)
+
+    def load_uf(mbs, t, loadVector):
+        return [0.0, 0.0, fz(t)]
+
+    lo = mbs.AddLoad(eii.LoadForceVector(markerNumber=m_load, loadVector=[0, 0, 0]))
+    uf = CreateSymbolicUserFunction(mbs, load_uf, "loadVectorUserFunction", lo)
+    keep.append(uf)
+    mbs.SetLoadParameter(lo, "loadVectorUserFunction", uf)
+
+    # sensors ---------------------------------------------------------------
+    OVT = exu.OutputVariableType
+    sens = {
+        "eng_disp": mbs.AddSensor(eii.SensorNode(nodeNumber=n_eng, outputVariableType=OVT.Displacement,
+                                                 storeInternal=True, writeToFile=False)),
+        "eng_rot": mbs.AddSensor(eii.SensorNode(nodeNumber=n_eng, outputVariableType=OVT.Rotation,
+                                                storeInternal=True, writeToFile=False)),
+        "force": [[mbs.AddSensor(eii.SensorObject(objectNumber=oc, outputVariableType=OVT.Force, storeInternal=True,
+                                                  writeToFile=False)) for oc in row] for row in connectors],
+        "dist": [[mbs.AddSensor(eii.SensorObject(objectNumber=oc, outputVariableType=OVT.Distance, storeInternal=True,
+                                                 writeToFile=False)) for oc in row] for row in connectors],
+        "found": [],
+        "found_acc": [],
+    }
+    for k, nd in enumerate(nodes):
+        is_gen = n_gen > 0 and k == len(nodes) - 1
+        sens["found"].append(mbs.AddSensor(eii.SensorNode(
+            nodeNumber=nd, outputVariableType=OVT.Coordinates if is_gen else OVT.Displacement,
+            storeInternal=True, writeToFile=False)))
+        sens["found_acc"].append(mbs.AddSensor(eii.SensorNode(
+            nodeNumber=nd, outputVariableType=OVT.Coordinates_tt if is_gen else OVT.Acceleration,
+            storeInternal=True, writeToFile=False)))
+    mbs.Assemble()
+    return ExudynModel(mbs, sc, system, damping, g, tf, connectors, sens, keep)
+
+
+def linearised_frequencies(model: ExudynModel) -> np.ndarray:
+    """Undamped eigenfrequencies of the Exudyn model linearised at its initial state [Hz], ascending."""
+    values = model.mbs.ComputeODE2Eigenvalues()[0]
+    return np.sort(np.sqrt(np.abs(np.asarray(values))) / (2 * np.pi))
+
+
+def set_initial_state(model: ExudynModel, x0: np.ndarray, v0: np.ndarray) -> None:
+    """Initial coordinates from a DOF state {q_c; x_cg; θ_cg} (exact inverse of G)."""
+    z = np.linalg.solve(model.g, x0)
+    zt = np.linalg.solve(model.g, v0)
+    ini = exu.ConfigurationType.Initial
+    model.mbs.systemData.SetODE2Coordinates(list(z), configuration=ini)
+    model.mbs.systemData.SetODE2Coordinates_t(list(zt), configuration=ini)
+
+
+class ChunkSolver:
+    """Solves the model chunk by chunk; each call continues from the last state.
+
+    Explicit Runge–Kutta schemes restart exactly (they carry no history); for
+    generalized-α the initial accelerations are recomputed at each restart.
+    """
+
+    def __init__(self, model: ExudynModel, solver: str, step_s: float, output_every: int):
+        self.model = model
+        self.solver = solver
+        self.h = step_s
+        ss = exu.SimulationSettings()
+        ti = ss.timeIntegration
+        ti.verboseMode = 0
+        ss.solution.file.write = False
+        ss.solution.sensors.writePeriod = output_every * step_s * (1 - 1e-6)
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenDense
+        ss.show.computationTime = False
+        ti.explicit.computeEndOfStepAccelerations = True
+        ti.newton.useModifiedNewton = True
+        ti.newton.relativeTolerance = 1e-6
+        ti.generalizedAlpha.spectralRadius = 0.9
+        self.ss = ss
+        self.t = 0.0
+        self.steps = 0
+
+    def solve(self, t_end: float) -> None:
+        nsteps = max(1, int(round((t_end - self.t) / self.h)))
+        ti = self.ss.timeIntegration
+        ti.startTime = self.t
+        ti.endTime = self.t + nsteps * self.h
+        ti.numberOfSteps = nsteps
+        mbs = self.model.mbs
+        try:
+            ok = mbs.SolveDynamic(self.ss, solverType=SOLVERS[self.solver])
+        except RuntimeError as err:  # Exudyn raises on Newton failure / non-finite values
+            raise SimulationError(f"Exudyn solver failed near t = {self.t:.4g} s: {err}") from None
+        if ok is False:
+            raise SimulationError(f"Exudyn solver did not converge near t = {self.t:.4g} s")
+        cur, ini = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+        mbs.systemData.SetODE2Coordinates(mbs.systemData.GetODE2Coordinates(configuration=cur), configuration=ini)
+        mbs.systemData.SetODE2Coordinates_t(mbs.systemData.GetODE2Coordinates_t(configuration=cur), configuration=ini)
+        self.t = ti.endTime
+        self.steps += nsteps
+
+    def read(self, first: bool) -> dict:
+        """Sensor data of the last chunk (its first sample dropped unless ``first``).
+
+        Returns
+        -------
+        dict with ``time_s`` (S,), ``engine`` (6, S), ``force_vec`` (n_mounts, 3 axes, 3, S)
+        [N, on the foundation, global], ``deflection_local`` (n_mounts, 3, S) [m],
+        ``z_f``, ``z_f_tt`` (n, S) foundation coordinates [u_b; η] and accelerations.
+        """
+        mbs = self.model.mbs
+        s = self.model.sensors
+        k = 0 if first else 1
+        get = lambda i: mbs.GetSensorStoredData(i)[k:]  # noqa: E731
+        d = get(s["eng_disp"])
+        out = {"time_s": d[:, 0].copy()}
+        out["engine"] = np.vstack([d[:, 1:4].T, get(s["eng_rot"])[:, 1:4].T])
+        out["force_vec"] = np.array([[get(i)[:, 1:4].T for i in row] for row in s["force"]])
+        out["deflection_local"] = np.array([[get(i)[:, 1] - SPRING_LENGTH_M for i in row] for row in s["dist"]])
+        if s["found"]:
+            out["z_f"] = np.vstack([get(i)[:, 1:].T for i in s["found"]])
+            out["z_f_tt"] = np.vstack([get(i)[:, 1:].T for i in s["found_acc"]])
+        else:
+            out["z_f"] = out["z_f_tt"] = np.zeros((0, len(out["time_s"])))
+        return out

@@ -1,0 +1,138 @@
+"""Progressive (bump/rebound-stop) mount characteristics, time domain only.
+
+Each principal direction a ∈ {p, q, r} of a mount may carry a law
+
+    f(δ, δ̇) = k δ + c δ̇ + k_s [ρ(δ − g₊) − ρ(−δ − g₋)]
+
+with δ = n_a·(x_m − x_mc) the deflection along the axis (engine side minus
+foundation side, positive along +n_a), k, c the mount's linear principal stiffness
+and damping (from the `Mount`, unchanged), g₊, g₋ ≥ 0 the free travel before the
+stop engages in the + and − direction, k_s the additional stop stiffness, and
+ρ a C¹ ramp with quadratic onset over the smoothing length w:
+
+    ρ(x) = 0 (x ≤ 0),  x²/(2w) (0 < x < w),  x − w/2 (x ≥ w).
+
+The stiffness therefore rises continuously from k to k + k_s (progressive);
+w = 0 gives a kinked (bilinear) law. A deflection beyond ``limit_pos_m`` /
+``limit_neg_m`` means the mount is driven past its stop: the run stops with
+`SimulationError`. At δ = 0 with g₊, g₋ > 0 the law linearises to k, so the
+eigenfrequency cross-check still holds.
+
+TOML (a mount's optional ``nonlinear`` sub-table; each axis optional)::
+
+    [mounts.nonlinear.r]            # exact table path: see docs/runup.md
+    gap_pos_m = 1.5e-3              # free travel in +r before the stop [m]
+    gap_neg_m = 1.5e-3              # free travel in −r (default = gap_pos_m) [m]
+    stop_stiffness_N_m = 4.0e6      # added stiffness of the stop k_s [N/m]
+    smoothing_m = 3.0e-4            # onset length w (default 0) [m]
+    limit_pos_m = 6.0e-3            # travel limit in +r (default inf) [m]
+    limit_neg_m = 6.0e-3            # travel limit in −r (default = limit_pos_m) [m]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..io.fields import Table
+
+AXES = ("p", "q", "r")
+_NO_LIMIT = 1e9  # TOML has no inf; "no limit" default [m]
+
+
+@dataclass(frozen=True)
+class AxisStop:
+    """Stop law of one principal direction (see module docstring). Lengths [m], k_s [N/m]."""
+
+    gap_pos_m: float
+    gap_neg_m: float
+    stop_stiffness_N_m: float
+    smoothing_m: float = 0.0
+    limit_pos_m: float = math.inf
+    limit_neg_m: float = math.inf
+
+    def extra_force(self, delta) -> np.ndarray:
+        """k_s [ρ(δ − g₊) − ρ(−δ − g₋)] [N] (numpy reference of the symbolic law)."""
+        d = np.asarray(delta, float)
+        return self.stop_stiffness_N_m * (_ramp(d - self.gap_pos_m, self.smoothing_m)
+                                          - _ramp(-d - self.gap_neg_m, self.smoothing_m))
+
+    def force(self, delta, delta_t, k: float, c: float) -> np.ndarray:
+        """Total axis force f(δ, δ̇) [N]."""
+        return k * np.asarray(delta) + c * np.asarray(delta_t) + self.extra_force(delta)
+
+    def beyond_limit(self, delta) -> bool:
+        d = np.asarray(delta)
+        return bool(np.any(d > self.limit_pos_m) or np.any(-d > self.limit_neg_m))
+
+
+def _ramp(x, w):
+    x = np.asarray(x, float)
+    if w <= 0:
+        return np.maximum(x, 0.0)
+    return np.where(x <= 0, 0.0, np.where(x < w, x * x / (2 * w), x - 0.5 * w))
+
+
+@dataclass(frozen=True)
+class MountNonlinearity:
+    """Stop laws of one mount: ``axes[a]`` for a = p, q, r (None: linear)."""
+
+    axes: tuple
+
+    def any(self) -> bool:
+        return any(a is not None for a in self.axes)
+
+
+def parse_nonlinear(table: Table) -> MountNonlinearity:
+    """Read a mount's ``nonlinear`` sub-table (keys ``p``, ``q``, ``r``, each optional)."""
+    axes = []
+    for name in AXES:
+        if not table.has(name):
+            axes.append(None)
+            continue
+        t = table.table(name)
+        gp = t.float("gap_pos_m", nonneg=True)
+        gn = t.float("gap_neg_m", gp, nonneg=True)
+        ks = t.float("stop_stiffness_N_m", nonneg=True)
+        w = t.float("smoothing_m", 0.0, nonneg=True)
+        lp = t.float("limit_pos_m", _NO_LIMIT, positive=True)
+        ln = t.float("limit_neg_m", lp, positive=True)
+        if lp <= gp:
+            raise t.error("limit_pos_m", f"is {lp:g} ≤ gap_pos_m = {gp:g}", "a travel limit beyond the gap")
+        if ln <= gn:
+            raise t.error("limit_neg_m", f"is {ln:g} ≤ gap_neg_m = {gn:g}", "a travel limit beyond the gap")
+        t.done()
+        axes.append(AxisStop(gp, gn, ks, w, lp if lp < _NO_LIMIT else math.inf, ln if ln < _NO_LIMIT else math.inf))
+    table.done()
+    return MountNonlinearity(tuple(axes))
+
+
+def symbolic_spring_force(stop: AxisStop, esym):
+    """A ``springForceUserFunction`` for ``ObjectConnectorSpringDamper`` written with
+    ``exudyn.symbolic`` operations (`esym` is passed in: this module does not import
+    exudyn). Argument names are exactly those Exudyn's converter expects."""
+    gp, gn, ks, w = stop.gap_pos_m, stop.gap_neg_m, stop.stop_stiffness_N_m, stop.smoothing_m
+
+    def ramp(x):
+        if w <= 0:
+            return esym.IfThenElse(x > 0.0, x, 0.0)
+        return esym.IfThenElse(x <= 0.0, 0.0, esym.IfThenElse(x < w, x * x * (0.5 / w), x - 0.5 * w))
+
+    def springForce(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
+        return stiffness * deltaL + damping * deltaL_t + ks * (ramp(deltaL - gp) - ramp(-deltaL - gn))
+
+    return springForce
+
+
+def parse_mount_extras(mount_extras: dict, mount_names) -> dict:
+    """``{mount name: MountNonlinearity}`` from the scenario's ``mount_extras`` tables."""
+    out = {}
+    for name, t in (mount_extras or {}).items():
+        if name not in mount_names:
+            continue
+        nl = parse_nonlinear(t)
+        if nl.any():
+            out[name] = nl
+    return out

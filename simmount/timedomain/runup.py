@@ -1,0 +1,470 @@
+"""Orchestration of a time-domain run-up: `run_scenario` → `RunReport`.
+
+Flow: settings → speed profile → Exudyn model (from the same `MountSystem`) →
+step check → initial state → solve in chunks (progress, Ctrl-C, fault checks,
+each chunk logged to the recording as it arrives) → histories → cross-checks
+against the frequency-domain core and the state-space reference → summary.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+
+from ..assembly import assemble
+from ..errors import SimulationError
+from ..excitation import Unbalance
+from ..model import MountSystem
+from ..modes import coupled_modes
+from ..response import unbalance_response
+from . import crosscheck as xc
+from .nonlinear import MountNonlinearity, parse_mount_extras
+from .settings import RunSettings, parse_runup
+from .speed_profile import SpeedProfile, force_history
+from .statespace import initial_state, reference_response
+
+
+@dataclass(frozen=True)
+class TimeHistory:
+    """Sampled histories of one run (vehicle axes, SI).
+
+    Attributes
+    ----------
+    time_s, rpm, phase, force_z : ndarray, shape (S,)
+        Time [s], engine speed [rpm], crank angle [rad], F_z of Eq. (12) [N].
+    engine : ndarray, shape (6, S)
+        x_cg [m] and θ_cg [rad] (Tait–Bryan angles, = θ of Eq. 5 for small motion).
+    mount_force : ndarray, shape (n_mounts, 3, S)
+        Force each mount transmits to the foundation, global axes [N].
+    mount_force_local : ndarray, shape (n_mounts, 3, S)
+        The same in the mount's principal axes p, q, r [N].
+    mount_deflection_local : ndarray, shape (n_mounts, 3, S)
+        x_m − x_mc along p, q, r [m]; ``mount_deflection`` the same in global axes.
+    response_disp, response_acc : ndarray, shape (n_resp, 3, S)
+        Response-point displacement [m] and acceleration [m/s²].
+    modal : ndarray, shape (n_modes, S)
+        Foundation modal coordinates q_c.
+    """
+
+    time_s: np.ndarray
+    rpm: np.ndarray
+    phase: np.ndarray
+    force_z: np.ndarray
+    engine: np.ndarray
+    mount_force: np.ndarray
+    mount_force_local: np.ndarray
+    mount_deflection: np.ndarray
+    mount_deflection_local: np.ndarray
+    response_disp: np.ndarray
+    response_acc: np.ndarray
+    modal: np.ndarray
+
+    @staticmethod
+    def concat(parts) -> "TimeHistory":
+        names = TimeHistory.__dataclass_fields__.keys()
+        return TimeHistory(**{k: np.concatenate([getattr(p, k) for p in parts], axis=-1) for k in names})
+
+    @property
+    def n_samples(self) -> int:
+        return int(self.time_s.size)
+
+    def mount_force_magnitude(self) -> np.ndarray:
+        """|f(t)| per mount [N], shape (n_mounts, S)."""
+        return np.sqrt(np.sum(self.mount_force**2, axis=1))
+
+
+def _history_from_chunk(system: MountSystem, model, profile: SpeedProfile, unbalance: Unbalance, raw: dict):
+    t = raw["time_s"]
+    rot = np.array([m.rotation for m in system.mounts])  # (nm, 3, 3)
+    fv = raw["force_vec"]  # (nm, axis, 3, S)
+    f_glob = fv.sum(axis=1)
+    f_loc = np.einsum("mja,majs->mas", rot, fv)  # n_a · F_a
+    d_loc = raw["deflection_local"]
+    d_glob = np.einsum("mia,mas->mis", rot, d_loc)
+    n = system.foundation.n_modes
+    if n:
+        q = model.t_found @ raw["z_f"]
+        qtt = model.t_found @ raw["z_f_tt"]
+        phi_r = np.array([system.foundation.shape_at(p) for p in system.response_points]).reshape(-1, 3, n)
+        rd = np.einsum("pik,ks->pis", phi_r, q)
+        ra = np.einsum("pik,ks->pis", phi_r, qtt)
+    else:
+        q = np.zeros((0, t.size))
+        rd = ra = np.zeros((len(system.response_points), 3, t.size))
+    fz, _ = force_history(unbalance, profile, t)
+    return TimeHistory(t, profile.rpm(t), profile.phase(t), fz, raw["engine"], f_glob, f_loc, d_glob, d_loc,
+                       rd, ra, q)
+
+
+@dataclass(frozen=True)
+class RunReport:
+    """Outcome of one run (what the CLI prints or dumps as JSON)."""
+
+    scenario: str
+    rrd: Path | None
+    complete: bool
+    error: str | None
+    wall_s: float
+    solve_wall_s: float
+    record_wall_s: float
+    simulated_s: float
+    steps: int
+    samples: int
+    settings: RunSettings
+    peak_mount_force_N: dict
+    peak_response_disp_m: dict
+    crosscheck: dict
+    nonlinear: dict
+    versions: dict
+    history: TimeHistory | None = field(default=None, repr=False)
+
+    def to_json(self) -> dict:
+        s = self.settings
+        return {
+            "scenario": self.scenario,
+            "rrd": str(self.rrd) if self.rrd is not None else None,
+            "complete": self.complete,
+            "error": self.error,
+            "wall_s": round(self.wall_s, 4),
+            "solve_wall_s": round(self.solve_wall_s, 4),
+            "record_wall_s": round(self.record_wall_s, 4),
+            "simulated_s": self.simulated_s,
+            "steps": self.steps,
+            "samples": self.samples,
+            "solver": {"name": s.solver, "step_s": s.step(), "damping": s.damping, "start": s.start,
+                       "profile": s.profile},
+            "peak_mount_force_N": self.peak_mount_force_N,
+            "peak_response_disp_m": self.peak_response_disp_m,
+            "crosscheck": self.crosscheck,
+            "nonlinear": self.nonlinear,
+            "versions": self.versions,
+        }
+
+    def summary_text(self) -> str:
+        s = self.settings
+        p = s.speed_profile()
+        lines = [
+            f"scenario {self.scenario}: {'complete' if self.complete else 'INCOMPLETE'}"
+            + (f" ({self.error})" if self.error else ""),
+            f"  speed {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm ({s.profile}), start {s.start}, "
+            f"damping {s.damping}",
+            f"  {s.solver}, h = {s.step():.3g} s, {self.steps} steps, {self.simulated_s:.3g} s simulated in "
+            f"{self.wall_s:.2f} s (solve {self.solve_wall_s:.2f} s, recording {self.record_wall_s:.2f} s)",
+        ]
+        for k, v in self.peak_mount_force_N.items():
+            lines.append(f"  peak |F| mount {k}: {v:.1f} N")
+        for k, v in self.peak_response_disp_m.items():
+            lines.append(f"  peak |u| {k}: {v:.3e} m")
+        cc = self.crosscheck
+        if cc:
+            if "eig_max_rel_err" in cc:
+                lines.append(f"  eigenfrequencies vs core: max rel. error {cc['eig_max_rel_err']:.1e}")
+            if "envelope_median_ratio" in cc:
+                lines.append(f"  envelope / |FRF| median {cc['envelope_median_ratio']:.4f} "
+                             f"({cc.get('envelope_windows', 0)} periods away from resonances)")
+            if "history_rms_rel_err" in cc:
+                lines.append(f"  history vs state-space reference: RMS rel. error {cc['history_rms_rel_err']:.2e}")
+            if "steady_max_rel_err" in cc:
+                lines.append(f"  steady-state amplitudes vs Eq. (14): max rel. error {cc['steady_max_rel_err']:.2e}")
+        for k, v in self.nonlinear.get("peak_departure", {}).items():
+            lines.append(f"  nonlinear mount {k}: peak |F| {100 * v:+.1f} % vs linear")
+        if self.rrd is not None:
+            lines.append(f"  recording: {self.rrd}")
+            lines.append(f"  open with: rerun {self.rrd}")
+        return "\n".join(lines)
+
+
+def unique_log_path(scenario_name: str, logs_dir: Path = Path("logs"), now: datetime | None = None) -> Path:
+    """``logs/run-<scenario>-<UTC timestamp>[-n].rrd``, never an existing file."""
+    now = now or datetime.now(timezone.utc)
+    stem = f"run-{_safe(scenario_name)}-{now.strftime('%Y%m%dT%H%M%SZ')}"
+    logs_dir.mkdir(parents=True, exist_ok=True)
+    k = 0
+    while True:
+        p = logs_dir / (stem + (f"-{k}" if k else "") + ".rrd")
+        try:
+            p.open("xb").close()  # claim atomically; the recorder overwrites this empty file
+            return p
+        except FileExistsError:
+            k += 1
+
+
+def _safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "scenario"
+
+
+def run_scenario(scenario, rpm=None, duration_s=None, out=None, progress=None, record: bool = True) -> RunReport:
+    """Run the scenario's run-up (the CLI's ``simmount run``).
+
+    Parameters
+    ----------
+    scenario : simmount.io.scenario.Scenario
+        Uses ``system``, ``unbalance``, ``name``, ``path``, ``sections["runup"]`` and
+        ``mount_extras`` (nonlinear sub-tables).
+    rpm : (float, float), optional
+        Override start and stop speed [rpm] (equal: constant speed).
+    duration_s : float, optional
+        Override the simulated time [s].
+    out : Path, optional
+        The .rrd file; default a unique ``logs/run-<scenario>-<timestamp>.rrd``.
+    progress : callable(fraction_done, eta_s), optional
+    """
+    sections = getattr(scenario, "sections", {}) or {}
+    settings = parse_runup(sections.get("runup"))
+    if rpm is not None:
+        settings = settings.with_rpm(*rpm)
+    if duration_s is not None:
+        settings = settings.with_duration(duration_s)
+    nonlinear = {}
+    if settings.nonlinear:
+        nonlinear = parse_mount_extras(getattr(scenario, "mount_extras", {}) or {}, scenario.system.mount_names)
+    return run(scenario.system, scenario.unbalance, settings, nonlinear=nonlinear, name=scenario.name,
+               out=out, progress=progress, record=record, source=getattr(scenario, "path", None))
+
+
+def run(system: MountSystem, unbalance: Unbalance, settings: RunSettings, nonlinear: dict | None = None,
+        name: str = "run", out=None, progress=None, record: bool = True, source=None,
+        keep_history: bool = True) -> RunReport:
+    """Simulate, record and cross-check one run (see `run_scenario`)."""
+    from . import exudyn_model as ex  # the only exudyn import, kept out of `import simmount`
+
+    wall0 = time.perf_counter()
+    nonlinear = {k: v for k, v in (nonlinear or {}).items() if isinstance(v, MountNonlinearity) and v.any()}
+    profile = settings.speed_profile()
+    mats = assemble(system)
+    modes = coupled_modes(system)
+    settings.check_step(float(modes.freq_hz.max()), file=source or settings.source)
+    h = settings.step()
+
+    model = ex.build_model(system, unbalance, profile, settings.damping, nonlinear)
+    cc: dict = {}
+    if settings.crosscheck:
+        errs = xc.eig_rel_errors(ex.linearised_frequencies(model), modes.freq_hz)
+        cc["eig_max_rel_err"] = float(errs.max())
+    x0, v0 = initial_state(system, unbalance, profile, settings.start, settings.damping, mats)
+    ex.set_initial_state(model, x0, v0)
+
+    recorder = None
+    rrd = None
+    if record:
+        from .. import recording
+
+        rrd = Path(out) if out is not None else unique_log_path(name)
+        recorder = recording.RunRecorder(rrd, system, name)
+        recorder.log_static(settings_markdown(name, settings, ex.version()), profile)
+    versions = {"exudyn": ex.version()}
+    if recorder is not None:
+        versions["rerun_sdk"] = recorder.sdk_version
+
+    solver = ex.ChunkSolver(model, settings.solver, h, settings.output_every())
+    t_total = profile.duration_s
+    parts = []
+    error = None
+    complete = False
+    rec_wall = 0.0
+    limits = _stop_limits(system, nonlinear)
+    try:
+        k = 0
+        while solver.t < t_total - 0.5 * h:
+            t_end = min(t_total, solver.t + settings.chunk_s)
+            solver.solve(t_end)
+            raw = solver.read(first=(k == 0))
+            part = _history_from_chunk(system, model, profile, unbalance, raw)
+            k += 1
+            bad = _fault(part, limits, system)
+            if recorder is not None:
+                tr = time.perf_counter()
+                recorder.log_chunk(part, settings.frames_per_s)
+                rec_wall += time.perf_counter() - tr
+            parts.append(part)
+            if bad:
+                raise SimulationError(bad)
+            if progress is not None:
+                done = solver.t / t_total
+                el = time.perf_counter() - wall0
+                progress(done, el * (1 - done) / max(done, 1e-9))
+        complete = True
+    except SimulationError as err:
+        error = str(err)
+    except KeyboardInterrupt:
+        error = "interrupted (Ctrl-C)"
+        hist = TimeHistory.concat(parts) if parts else None
+        if recorder is not None:
+            recorder.finish(f"# {name}\n\n**INCOMPLETE: {error}** at t = {solver.t:.3f} s\n", complete=False)
+        raise
+    hist = TimeHistory.concat(parts) if parts else None
+    solve_wall = time.perf_counter() - wall0 - rec_wall
+
+    peaks = {}
+    peaks_u = {}
+    nl_report: dict = {}
+    if hist is not None and hist.n_samples > 1:
+        fm = hist.mount_force_magnitude()
+        peaks = {m: float(fm[i].max()) for i, m in enumerate(system.mount_names)}
+        um = np.sqrt(np.sum(hist.response_disp**2, axis=1))
+        peaks_u = {p: float(um[j].max()) for j, p in enumerate(system.response_points)}
+        if complete and settings.crosscheck:
+            cc.update(_crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats, bool(nonlinear)))
+        if complete and nonlinear:
+            nl_report = _nonlinear_departure(system, unbalance, settings, profile, hist, x0, v0, mats, nonlinear)
+        if recorder is not None and complete:
+            tr = time.perf_counter()
+            recorder.log_envelope(_envelopes(system, unbalance, settings, profile, hist))
+            rec_wall += time.perf_counter() - tr
+
+    report = RunReport(
+        scenario=name, rrd=rrd, complete=complete, error=error, wall_s=0.0, solve_wall_s=solve_wall,
+        record_wall_s=rec_wall, simulated_s=float(hist.time_s[-1]) if hist is not None else 0.0,
+        steps=solver.steps, samples=hist.n_samples if hist is not None else 0, settings=settings,
+        peak_mount_force_N=peaks, peak_response_disp_m=peaks_u, crosscheck=cc, nonlinear=nl_report,
+        versions=versions, history=hist if keep_history else None,
+    )
+    if recorder is not None:
+        tr = time.perf_counter()
+        recorder.finish(summary_markdown(report), complete=complete)
+        rec_wall += time.perf_counter() - tr
+    wall = time.perf_counter() - wall0
+    report = _replace(report, wall_s=wall, record_wall_s=rec_wall)
+    if not complete:
+        raise SimulationError(f"{error}; the recording {rrd} is marked incomplete" if rrd else error)
+    return report
+
+
+def _replace(r, **kw):
+    from dataclasses import replace
+
+    return replace(r, **kw)
+
+
+def _stop_limits(system, nonlinear):
+    out = []
+    for i, m in enumerate(system.mounts):
+        nl = nonlinear.get(m.name)
+        if nl is None:
+            continue
+        for a, stop in enumerate(nl.axes):
+            if stop is not None and (math.isfinite(stop.limit_pos_m) or math.isfinite(stop.limit_neg_m)):
+                out.append((i, a, stop))
+    return out
+
+
+def _fault(part: TimeHistory, limits, system) -> str | None:
+    if not (np.all(np.isfinite(part.mount_force)) and np.all(np.isfinite(part.engine))):
+        bad = np.flatnonzero(~np.all(np.isfinite(part.mount_force), axis=(0, 1)))
+        t = part.time_s[bad[0]] if bad.size else part.time_s[0]
+        return f"the solution diverged (non-finite values) at t = {t:.4g} s; reduce runup.step_s"
+    for i, a, stop in limits:
+        d = part.mount_deflection_local[i, a]
+        over = (d > stop.limit_pos_m) | (-d > stop.limit_neg_m)
+        if np.any(over):
+            j = int(np.flatnonzero(over)[0])
+            return (f"mount {system.mounts[i].name} driven past its stop along {'pqr'[a]}: deflection "
+                    f"{1e3 * d[j]:.2f} mm at t = {part.time_s[j]:.4g} s ({part.rpm[j]:.0f} rpm), limits "
+                    f"+{1e3 * stop.limit_pos_m:.2f} / −{1e3 * stop.limit_neg_m:.2f} mm")
+    return None
+
+
+def _reference(system, unbalance, settings, profile, hist, x0, v0, mats):
+    t = hist.time_s
+    ref = reference_response(system, unbalance, profile, settings.damping, t, x0, v0, mats=mats)
+    defl = np.einsum("mjn,ns->mjs", mats.mount_b, ref.x)
+    force = np.einsum("mij,mjs->mis", mats.mount_k, defl)
+    if settings.damping == "physical":
+        force = force + np.einsum("mij,mjn,ns->mis", mats.mount_c, mats.mount_b, ref.v)
+    resp = np.einsum("pjn,ns->pjs", mats.response_phi, ref.x)
+    return force, resp
+
+
+def _crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats, is_nonlinear) -> dict:
+    cc: dict = {}
+    # envelope (order tracking) vs |FRF| at the instantaneous speed
+    tr = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.mount_force)
+    core = unbalance_response(system, unbalance, tr.rpm, settings.damping)
+    env = np.sqrt(np.sum(np.abs(tr.amplitude) ** 2, axis=1))  # (nm, W)
+    ratio = env / core.mount_force_magnitude()
+    f_exc = 2 * tr.rpm / 60
+    rate = float(np.max(np.abs(np.diff(profile.speed_rpm) / np.diff(profile.time_s)))) * 2 / 60
+    mask = xc.resonance_mask(f_exc, modes.freq_hz, rate, system.modal_damping_ratio)
+    if settings.start == "ramp":
+        mask &= tr.time_s > 3 * settings.ramp_s
+    if np.any(mask):
+        cc["envelope_median_ratio"] = float(np.median(ratio[:, mask]))
+        cc["envelope_median_ratio_per_mount"] = {m: float(np.median(ratio[i, mask]))
+                                                 for i, m in enumerate(system.mount_names)}
+        cc["envelope_windows"] = int(mask.sum())
+    if profile.is_constant and settings.start == "harmonic":
+        # steady state: complex amplitude of every component vs Eq. (14)
+        full = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.mount_force,
+                              periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1))
+        ref = core.mount_force[..., :1]
+        amp = full.amplitude[..., :1]
+        err = np.abs(amp - ref).max(axis=(1, 2)) / np.sqrt(np.sum(np.abs(ref) ** 2, axis=(1, 2)))
+        cc["steady_max_rel_err"] = float(err.max())
+        if system.response_points:
+            fr = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.response_disp,
+                                periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1))
+            r_ref = core.response_disp[..., :1]
+            r_err = np.abs(fr.amplitude[..., :1] - r_ref).max(axis=(1, 2)) / np.sqrt(
+                np.sum(np.abs(r_ref) ** 2, axis=(1, 2)))
+            cc["steady_response_max_rel_err"] = float(r_err.max())
+    if not is_nonlinear:
+        f_ref, _ = _reference(system, unbalance, settings, profile, hist, x0, v0, mats)
+        e = xc.rms_rel_error(hist.mount_force.reshape(len(system.mounts), -1), f_ref.reshape(len(system.mounts), -1))
+        cc["history_rms_rel_err"] = float(e.max())
+        cc["history_rms_rel_err_per_mount"] = {m: float(e[i]) for i, m in enumerate(system.mount_names)}
+    return cc
+
+
+def _nonlinear_departure(system, unbalance, settings, profile, hist, x0, v0, mats, nonlinear) -> dict:
+    f_lin, _ = _reference(system, unbalance, settings, profile, hist, x0, v0, mats)
+    lin = np.sqrt(np.sum(f_lin**2, axis=1)).max(axis=1)
+    nl = hist.mount_force_magnitude().max(axis=1)
+    dep = {m: float(nl[i] / lin[i] - 1) for i, m in enumerate(system.mount_names)}
+    d_max = {m: float(np.abs(hist.mount_deflection_local[i]).max()) for i, m in enumerate(system.mount_names)}
+    return {"mounts": sorted(nonlinear), "peak_departure": dep, "peak_linear_N": dict(zip(system.mount_names,
+            map(float, lin))), "max_deflection_m": d_max}
+
+
+def _envelopes(system, unbalance, settings, profile, hist) -> dict:
+    tr = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.mount_force)
+    env = np.sqrt(np.sum(np.abs(tr.amplitude) ** 2, axis=1))
+    lo, hi = profile.min_rpm, profile.max_rpm
+    rpm = np.linspace(lo, hi, settings.frf_points) if hi > lo else np.array([lo])
+    core = unbalance_response(system, unbalance, rpm, settings.damping)
+    rt = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.response_disp)
+    return {"time_s": tr.time_s, "rpm": tr.rpm, "mount_envelope": env,
+            "response_envelope": np.abs(rt.amplitude[:, 2]) if system.response_points else None,
+            "frf_rpm": rpm, "frf_mount": core.mount_force_magnitude(),
+            "frf_response": core.response_vertical() if system.response_points else None}
+
+
+def settings_markdown(name: str, s: RunSettings, exudyn_version: str) -> str:
+    p = s.speed_profile()
+    return (f"# Run-up: {name}\n\n| setting | value |\n|---|---|\n"
+            f"| profile | {s.profile}: {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm in {p.duration_s:g} s |\n"
+            f"| start | {s.start}{f' (ramp {s.ramp_s:g} s)' if s.start == 'ramp' else ''} |\n"
+            f"| damping | {s.damping} |\n| solver | Exudyn {exudyn_version} {s.solver}, h = {s.step():.4g} s |\n"
+            f"| output | every {s.output_every()} step(s) |\n")
+
+
+def summary_markdown(r: RunReport) -> str:
+    lines = [settings_markdown(r.scenario, r.settings, r.versions.get("exudyn", "?")), ""]
+    lines.append(f"**Status: {'complete' if r.complete else 'INCOMPLETE — ' + str(r.error)}**\n")
+    lines.append("| mount | peak \\|F\\| [N] |\n|---|---|")
+    lines += [f"| {k} | {v:.2f} |" for k, v in r.peak_mount_force_N.items()]
+    if r.crosscheck:
+        lines.append("\n## Cross-checks\n\n| check | value |\n|---|---|")
+        for k, v in r.crosscheck.items():
+            if isinstance(v, float):
+                lines.append(f"| {k} | {v:.4g} |")
+    if r.nonlinear:
+        lines.append("\n## Nonlinear mounts vs linear\n\n| mount | peak departure |\n|---|---|")
+        lines += [f"| {k} | {100 * v:+.2f} % |" for k, v in r.nonlinear["peak_departure"].items()]
+    lines.append(f"\nsimulated {r.simulated_s:.3g} s, {r.steps} steps; versions: "
+                 + ", ".join(f"{k} {v}" for k, v in r.versions.items()))
+    return "\n".join(lines)

@@ -1,0 +1,191 @@
+"""Run settings of a time-domain run-up, read from a scenario's ``[runup]`` table.
+
+All keys are optional; see docs/runup.md for the table with units and defaults.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import InputError
+from ..io.fields import Table
+from .speed_profile import SpeedProfile
+
+PROFILES = ("linear", "constant", "table")
+STARTS = ("harmonic", "ramp", "rest")
+SOLVER_NAMES = ("rk44", "rk67", "generalized_alpha")
+DAMPING_NAMES = ("modal", "physical")
+
+# Stability bound |ω h| on the imaginary axis of the explicit schemes (RK44: 2√2;
+# RK67 taken as the same, conservatively) and the margin kept below it.
+EXPLICIT_STABILITY = {"rk44": 2.0 * np.sqrt(2.0), "rk67": 2.0 * np.sqrt(2.0)}
+STABILITY_MARGIN = 0.5
+# Implicit generalized-α is unconditionally stable, but a mode with fewer steps per
+# period than this is integrated meaninglessly (period error ≫ 1 %).
+MIN_STEPS_PER_MODE_PERIOD = 8
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Solver and run settings (SI; rpm suffixed).
+
+    Attributes
+    ----------
+    profile : {"linear", "constant", "table"}
+    start_rpm, stop_rpm : float
+        Linear run-up end speeds [rpm] (default 600 → 6000).
+    speed_rpm : float
+        Constant-speed value [rpm].
+    table_time_s, table_rpm : ndarray
+        rpm(t) table rows [s], [rpm].
+    duration_s : float
+        Simulated time [s] (linear/constant; a table runs to its last row).
+    start : {"harmonic", "ramp", "rest"}
+        Initial state: the harmonic solution at the initial speed (no transient at
+        constant speed), rest with a raised-cosine force ramp-in over ``ramp_s``, or
+        rest with the full force at t = 0 (shows the transient).
+    ramp_s : float
+        Ramp-in duration [s].
+    solver : {"rk44", "rk67", "generalized_alpha"}
+    step_s : float or None
+        Time step [s]; None: 1 / (steps_per_period · f_exc,max).
+    steps_per_period : float
+        Steps per period of the highest excitation frequency when step_s is None.
+    output_rate_hz : float or None
+        Sample rate of the histories [Hz]; None: every step. Rounded to a whole
+        number of steps.
+    damping : {"modal", "physical"}
+        As in the frequency-domain core.
+    chunk_s : float
+        Simulated time per Exudyn solve (progress, Ctrl-C granularity) [s].
+    nonlinear : bool
+        Use the mounts' ``nonlinear`` tables where present.
+    crosscheck : bool
+        Run the frequency-domain and state-space cross-checks.
+    frames_per_s : float
+        Rate of the 3D animation in the recording [1/s].
+    display_scale : float or None
+        Magnification of engine and frame motion in the 3D view; None: auto.
+    frf_points : int
+        Speeds at which the core's |F|(rpm) is logged beside the envelope.
+    """
+
+    profile: str = "linear"
+    start_rpm: float = 600.0
+    stop_rpm: float = 6000.0
+    speed_rpm: float = 3000.0
+    table_time_s: np.ndarray = None
+    table_rpm: np.ndarray = None
+    duration_s: float = 20.0
+    start: str = "harmonic"
+    ramp_s: float = 0.5
+    solver: str = "rk44"
+    step_s: float | None = None
+    steps_per_period: float = 10.0
+    output_rate_hz: float | None = None
+    damping: str = "modal"
+    chunk_s: float = 0.25
+    nonlinear: bool = True
+    crosscheck: bool = True
+    frames_per_s: float = 50.0
+    display_scale: float | None = None
+    frf_points: int = 541
+    source: str = "<defaults>"
+
+    def speed_profile(self) -> SpeedProfile:
+        ramp = self.ramp_s if self.start == "ramp" else 0.0
+        if self.profile == "linear":
+            return SpeedProfile.linear(self.start_rpm, self.stop_rpm, self.duration_s, ramp)
+        if self.profile == "constant":
+            return SpeedProfile.constant(self.speed_rpm, self.duration_s, ramp)
+        return SpeedProfile.table(self.table_time_s, self.table_rpm, ramp)
+
+    def with_rpm(self, start_rpm: float, stop_rpm: float) -> "RunSettings":
+        """Override as from ``--rpm START:STOP`` (equal values: constant speed)."""
+        if start_rpm == stop_rpm:
+            return replace(self, profile="constant", speed_rpm=float(start_rpm))
+        return replace(self, profile="linear", start_rpm=float(start_rpm), stop_rpm=float(stop_rpm))
+
+    def with_duration(self, duration_s: float) -> "RunSettings":
+        return replace(self, duration_s=float(duration_s))
+
+    @property
+    def simulated_s(self) -> float:
+        return self.speed_profile().duration_s
+
+    def step(self) -> float:
+        """The time step [s]."""
+        if self.step_s is not None:
+            return self.step_s
+        return 1.0 / (self.steps_per_period * self.speed_profile().max_excitation_hz())
+
+    def output_every(self) -> int:
+        """Steps between samples."""
+        if self.output_rate_hz is None:
+            return 1
+        return max(1, int(round(1.0 / (self.output_rate_hz * self.step()))))
+
+    def check_step(self, f_max_mode_hz: float, file=None) -> None:
+        """Raise `InputError` if the step is too large for the highest mode or excitation."""
+        h = self.step()
+        field = "runup.step_s" if self.step_s is not None else "runup.steps_per_period"
+        w = 2 * np.pi * f_max_mode_hz
+        if self.solver in EXPLICIT_STABILITY:
+            bound = STABILITY_MARGIN * EXPLICIT_STABILITY[self.solver] / w
+            if h > bound:
+                raise InputError(file or self.source, field, f"time step {h:.3g} s is too large for the highest "
+                                 f"coupled mode ({f_max_mode_hz:.1f} Hz): {self.solver} needs h ≤ {bound:.3g} s",
+                                 f"a step ≤ {bound:.3g} s")
+        else:
+            bound = 1.0 / (MIN_STEPS_PER_MODE_PERIOD * f_max_mode_hz)
+            if h > bound:
+                raise InputError(file or self.source, field, f"time step {h:.3g} s leaves fewer than "
+                                 f"{MIN_STEPS_PER_MODE_PERIOD} steps per period of the highest coupled mode "
+                                 f"({f_max_mode_hz:.1f} Hz)", f"a step ≤ {bound:.3g} s")
+        f_exc = self.speed_profile().max_excitation_hz()
+        if h * f_exc > 0.25:
+            raise InputError(file or self.source, field, f"time step {h:.3g} s gives fewer than 4 steps per period "
+                             f"of the highest excitation ({f_exc:.1f} Hz)", f"a step ≤ {0.25 / f_exc:.3g} s")
+        if self.output_every() * h * f_exc > 0.25:
+            raise InputError(file or self.source, "runup.output_rate_hz", "fewer than 4 samples per excitation "
+                             f"period ({f_exc:.1f} Hz)", f"≥ {4 * f_exc:.0f} Hz")
+
+
+def parse_runup(table: Table | None) -> RunSettings:
+    """`RunSettings` from a scenario's ``[runup]`` table (None: all defaults)."""
+    if table is None:
+        return RunSettings()
+    t = table
+    d = RunSettings()
+    profile = t.str("profile", d.profile, choices=PROFILES)
+    start_rpm = t.float("start_rpm", d.start_rpm, positive=True)
+    stop_rpm = t.float("stop_rpm", d.stop_rpm, positive=True)
+    speed_rpm = t.float("speed_rpm", d.speed_rpm, positive=True)
+    duration_s = t.float("duration_s", d.duration_s, positive=True)
+    tt = tr = None
+    if profile == "table":
+        tt = t.array("table_time_s", (None,), nonneg=True)
+        tr = t.array("table_rpm", (None,), positive=True)
+        if tt.size < 2 or tt[0] != 0 or np.any(np.diff(tt) <= 0):
+            raise t.error("table_time_s", "does not start at 0 and increase strictly", "0 = t0 < t1 < …")
+        if tr.shape != tt.shape:
+            raise t.error("table_rpm", f"has {tr.size} rows, table_time_s has {tt.size}", "equal lengths")
+    start = t.str("start", d.start, choices=STARTS)
+    ramp_s = t.float("ramp_s", d.ramp_s, positive=True)
+    solver = t.str("solver", d.solver, choices=SOLVER_NAMES)
+    step_s = t.float("step_s", positive=True) if t.has("step_s") else None
+    spp = t.float("steps_per_period", d.steps_per_period, lo=4.0, hi=1e4)
+    out_rate = t.float("output_rate_hz", positive=True) if t.has("output_rate_hz") else None
+    damping = t.str("damping", d.damping, choices=DAMPING_NAMES)
+    chunk_s = t.float("chunk_s", d.chunk_s, positive=True)
+    nonlinear = t.bool("nonlinear", d.nonlinear)
+    crosscheck = t.bool("crosscheck", d.crosscheck)
+    fps = t.float("frames_per_s", d.frames_per_s, positive=True)
+    scale = t.float("display_scale", positive=True) if t.has("display_scale") else None
+    frf_points = t.int("frf_points", d.frf_points, lo=2, hi=100000)
+    t.done()
+    return RunSettings(profile, start_rpm, stop_rpm, speed_rpm, tt, tr, duration_s, start, ramp_s, solver, step_s,
+                       spp, out_rate, damping, chunk_s, nonlinear, crosscheck, fps, scale, frf_points,
+                       source=str(t.file))
