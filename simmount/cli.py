@@ -81,10 +81,58 @@ def cmd_frf(args) -> int:
     return 0
 
 
-def cmd_run(args) -> int:
-    from .timedomain.cli_support import run_command
+def _rpm_pair(text: str) -> tuple:
+    parts = text.split(":")
+    try:
+        a, b = (float(p) for p in parts)
+    except ValueError:
+        raise InputError("<command line>", "--rpm", f"is {text!r}", "START:STOP in rpm, e.g. 600:6000") from None
+    if a <= 0 or b <= 0:
+        raise InputError("<command line>", "--rpm", f"is {text!r}", "positive speeds")
+    return a, b
 
-    return run_command(_load(args), args)
+
+class ProgressBar:
+    """A one-line progress bar with ETA on a terminal; silent otherwise."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.active = stream.isatty()
+
+    def __call__(self, fraction: float, eta_s: float) -> None:
+        if not self.active:
+            return
+        n = int(30 * min(max(fraction, 0.0), 1.0))
+        self.stream.write(f"\r[{'#' * n}{'.' * (30 - n)}] {100 * fraction:5.1f} %  ETA {eta_s:5.1f} s ")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.active:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def cmd_run(args) -> int:
+    from .io.paths import new_output_file
+    from .timedomain import run_scenario
+
+    sc = _load(args)
+    rpm = _rpm_pair(args.rpm) if args.rpm else None
+    if args.duration is not None and not args.duration > 0:
+        raise InputError("<command line>", "--duration", f"is {args.duration}", "a positive time in s")
+    out = new_output_file(args.out) if args.out else None
+    bar = ProgressBar(sys.stderr)
+    try:
+        report = run_scenario(sc, rpm=rpm, duration_s=args.duration, out=out, progress=bar)
+    finally:
+        bar.close()
+    if args.json:
+        print(json.dumps(report.to_json()))
+    else:
+        print(report.summary_text())
+        rrd = report.to_json()["rrd"]
+        print(f"\nrecording: {rrd}\nopen it with:  rerun {rrd}")
+    return 0
 
 
 def cmd_optimize(args) -> int:
