@@ -55,6 +55,10 @@ class Scenario:
         Top-level tables for later stages (``runup``, ``optimize``, ``load_cases``), as `Table`.
     mount_extras : dict
         Mount name → its ``nonlinear`` sub-table (`Table`), for the time domain.
+    source : dict
+        The parsed TOML (writers of derived scenarios start from it).
+    structure : simmount.structure.StructureModel or None
+        The built-in FE model when the foundation comes from it (full-model checks).
     """
 
     path: Path
@@ -67,6 +71,7 @@ class Scenario:
     sections: dict = field(default_factory=dict)
     mount_extras: dict = field(default_factory=dict)
     source: dict = field(default_factory=dict)
+    structure: object = None
 
 
 def parse_rpm_range(text: str, file="<command line>", where="--rpm") -> np.ndarray:
@@ -203,8 +208,9 @@ def _inline_foundation(t: Table, file) -> Foundation:
 
 
 def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
-    """Returns (Foundation, response point names)."""
+    """Returns (Foundation, response point names, structure FE model or None)."""
     kind = t.str("kind", choices=("structure", "file", "inline", "rigid"))
+    fe = None
     resp_pos = {}
     if t.has("response_points_m"):
         rt = t.table("response_points_m")
@@ -231,7 +237,7 @@ def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
         zeta = t.float("damping_ratio", nonneg=True)
         f = Foundation(f.freq_hz, f.modal_mass, np.full(f.n_modes, zeta), f.point_names, f.points, f.phi, f.mode_names)
     t.done()
-    return f, tuple(resp_pos)
+    return f, tuple(resp_pos), fe
 
 
 def _retune(t: Table, f: Foundation) -> Foundation:
@@ -290,7 +296,7 @@ def scenario_from_dict(data: dict, path) -> Scenario:
     )
     ex.done()
     ft = top.table("foundation")
-    foundation, resp_from_f = _foundation(ft, path, engine, mounts, path.parent)
+    foundation, resp_from_f, structure = _foundation(ft, path, engine, mounts, path.parent)
     rt = top.table("response", {})
     resp = rt.raw("points", list(resp_from_f))
     if not (isinstance(resp, list) and all(isinstance(s, str) for s in resp)):
@@ -314,7 +320,7 @@ def scenario_from_dict(data: dict, path) -> Scenario:
     sections = {k: top.table(k) for k in PASSED_ON if top.has(k)}
     top.done()
     system = MountSystem(engine, tuple(mounts), foundation, tuple(resp), zeta)
-    return Scenario(path, name, system, unbalance, speed, rubber, design, sections, extras, data)
+    return Scenario(path, name, system, unbalance, speed, rubber, design, sections, extras, data, structure)
 
 
 def _check_mounts(top: Table, mounts) -> None:
