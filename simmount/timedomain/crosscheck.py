@@ -71,17 +71,30 @@ def order_track(time_s, phase, rpm, y, periods_per_window: int = 1) -> OrderTrac
     return OrderTrack(red(t[:last]) / n, red(np.asarray(rpm)[:last]) / n, amp)
 
 
-def resonance_mask(freq_exc_hz, modes_hz, sweep_rate_hz_s: float, zeta: float) -> np.ndarray:
+def resonance_mask(freq_exc_hz, modes_hz, sweep_rate_hz_s: float, zeta: float, start_hz: float | None = None) -> np.ndarray:
     """True where the excitation is away from every coupled mode.
 
-    A window counts as near a resonance when |f − f_n| < max(3 √|ḟ|, 10 ζ f_n) +
-    2 % f_n: √|ḟ| is the frequency scale on which a swept resonance is distorted,
-    10 ζ f_n five half-power bandwidths for slow sweeps.
+    A window at excitation frequency f is near mode f_n when
+
+    * |f − f_n| < 3 √|ḟ| + 2 % f_n — √|ḟ| is the frequency scale on which a swept
+      resonance is distorted (peak lag and loss), 2 % covers a slow sweep's
+      half-power band (2ζ = 0.6 %) several times; or
+    * the sweep passed f_n less than two decay times 1/(ζ ω_n) ago, i.e.
+      0 < ±(f − f_n) < 2 |ḟ| / (ζ ω_n): the passed mode still rings (amplitude
+      > e⁻² of its peak) and beats with the forced response. Only modes the sweep
+      crossed count (those beyond ``start_hz`` in the sweep direction).
     """
     f = np.asarray(freq_exc_hz)[:, None]
     fn = np.asarray(modes_hz)[None, :]
-    band = np.maximum(3.0 * np.sqrt(abs(sweep_rate_hz_s)), 10 * zeta * fn) + 0.02 * fn
-    return ~np.any(np.abs(f - fn) < band, axis=1)
+    rate = float(sweep_rate_hz_s)
+    band = 3.0 * np.sqrt(abs(rate)) + 0.02 * fn
+    near = np.abs(f - fn) < band
+    if rate != 0.0 and zeta > 0:
+        ring = 2.0 * abs(rate) / (zeta * 2 * np.pi * fn)
+        past = (f - fn) * np.sign(rate)
+        crossed = np.ones_like(fn, dtype=bool) if start_hz is None else (fn - start_hz) * np.sign(rate) > 0
+        near |= (past > 0) & (past < ring) & crossed
+    return ~np.any(near, axis=1)
 
 
 def rms_rel_error(y, ref, axis=-1) -> np.ndarray:

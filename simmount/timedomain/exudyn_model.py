@@ -162,7 +162,7 @@ def build_model(
     inertia = RigidBodyInertia(mass=e.mass, inertiaTensor=e.inertia, com=[0, 0, 0], inertiaTensorAtCOM=True)
     n_eng = mbs.AddNode(getattr(eii, ENGINE_NODE)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
     o_eng = mbs.AddObject(
-        eii.ObjectRigidBody(physicsMass=e.mass, physicsInertia=inertia.GetInertia6D(), physicsCenterOfMass=[0, 0, 0],
+        eii.ObjectRigidBody(mass=e.mass, inertia=inertia.GetInertia6D(), centerOfMass=[0, 0, 0],
                             nodeNumber=n_eng)
     )
     n_exu = 6

@@ -238,6 +238,7 @@ def run(system: MountSystem, unbalance: Unbalance, settings: RunSettings, nonlin
     profile = settings.speed_profile()
     mats = assemble(system)
     modes = coupled_modes(system)
+    settings = settings.resolved(modes.freq_hz)
     settings.check_step(float(modes.freq_hz.max()), file=source or settings.source)
     h = settings.step()
 
@@ -389,9 +390,15 @@ def _crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats,
     ratio = env / core.mount_force_magnitude()
     f_exc = 2 * tr.rpm / 60
     rate = float(np.max(np.abs(np.diff(profile.speed_rpm) / np.diff(profile.time_s)))) * 2 / 60
-    mask = xc.resonance_mask(f_exc, modes.freq_hz, rate, system.modal_damping_ratio)
+    mask = xc.resonance_mask(f_exc, modes.freq_hz, rate, system.modal_damping_ratio,
+                             start_hz=2 * profile.speed_rpm[0] / 60)
     if settings.start == "ramp":
         mask &= tr.time_s > 3 * settings.ramp_s
+    cc["envelope_mask"] = "away from resonances"
+    if mask.sum() < max(5, 0.05 * mask.size):
+        # every period is near a resonance (dense, lightly damped modes): report all
+        mask = np.ones_like(mask)
+        cc["envelope_mask"] = "all periods (none away from resonances)"
     if np.any(mask):
         cc["envelope_median_ratio"] = float(np.median(ratio[:, mask]))
         cc["envelope_median_ratio_per_mount"] = {m: float(np.median(ratio[i, mask]))

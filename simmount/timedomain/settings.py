@@ -15,7 +15,7 @@ from .speed_profile import SpeedProfile
 
 PROFILES = ("linear", "constant", "table")
 STARTS = ("harmonic", "ramp", "rest")
-SOLVER_NAMES = ("rk44", "rk67", "generalized_alpha")
+SOLVER_NAMES = ("auto", "rk44", "rk67", "generalized_alpha")
 DAMPING_NAMES = ("modal", "physical")
 
 # Stability bound |ω h| on the imaginary axis of the explicit schemes (RK44: 2√2;
@@ -48,11 +48,14 @@ class RunSettings:
         rest with the full force at t = 0 (shows the transient).
     ramp_s : float
         Ramp-in duration [s].
-    solver : {"rk44", "rk67", "generalized_alpha"}
+    solver : {"auto", "rk44", "rk67", "generalized_alpha"}
+        "auto" (see `resolved`): RK44, or RK67 when a coupled mode sits in the
+        upper half of the excitation range.
     step_s : float or None
-        Time step [s]; None: 1 / (steps_per_period · f_exc,max).
+        Time step [s]; None: 1 / (steps_per_period · max(f_exc,max, f_mode,max)).
     steps_per_period : float
-        Steps per period of the highest excitation frequency when step_s is None.
+        Steps per period of the highest excitation or coupled-mode frequency when
+        step_s is None.
     output_rate_hz : float or None
         Sample rate of the histories [Hz]; None: every step. Rounded to a whole
         number of steps.
@@ -81,7 +84,7 @@ class RunSettings:
     duration_s: float = 20.0
     start: str = "harmonic"
     ramp_s: float = 0.5
-    solver: str = "rk44"
+    solver: str = "auto"
     step_s: float | None = None
     steps_per_period: float = 10.0
     output_rate_hz: float | None = None
@@ -93,6 +96,7 @@ class RunSettings:
     display_scale: float | None = None
     frf_points: int = 541
     source: str = "<defaults>"
+    mode_max_hz: float | None = None
 
     def speed_profile(self) -> SpeedProfile:
         ramp = self.ramp_s if self.start == "ramp" else 0.0
@@ -101,6 +105,23 @@ class RunSettings:
         if self.profile == "constant":
             return SpeedProfile.constant(self.speed_rpm, self.duration_s, ramp)
         return SpeedProfile.table(self.table_time_s, self.table_rpm, ramp)
+
+    def resolved(self, modes_hz) -> "RunSettings":
+        """Settings with ``solver="auto"`` replaced by a concrete scheme.
+
+        RK44's relative frequency error is ≈ (ωh)⁴/120; at the default 10 steps per
+        period of f_exc,max it is 8e-5 at 0.5 f_exc,max but 8e-3 at f_exc,max, which a
+        resonance with ζ = 0.3 % amplifies ~1/ζ in a peak. So: RK67 (error ∝ (ωh)⁶)
+        when a coupled mode lies between 0.5 f_exc,max and f_exc,max, else RK44
+        (half the cost per step).
+        """
+        f = np.asarray(modes_hz)
+        out = replace(self, mode_max_hz=float(f.max()) if f.size else None)
+        if self.solver != "auto":
+            return out
+        f_hi = self.speed_profile().max_excitation_hz()
+        hot = np.any((f >= 0.5 * f_hi) & (f <= 1.05 * f_hi))
+        return replace(out, solver="rk67" if hot else "rk44")
 
     def with_rpm(self, start_rpm: float, stop_rpm: float) -> "RunSettings":
         """Override as from ``--rpm START:STOP`` (equal values: constant speed)."""
@@ -116,10 +137,12 @@ class RunSettings:
         return self.speed_profile().duration_s
 
     def step(self) -> float:
-        """The time step [s]."""
+        """The time step [s]: ``step_s``, or 1 / (steps_per_period · max(f_exc,max, f_mode,max))
+        (the highest coupled mode once `resolved` has seen it)."""
         if self.step_s is not None:
             return self.step_s
-        return 1.0 / (self.steps_per_period * self.speed_profile().max_excitation_hz())
+        f = max(self.speed_profile().max_excitation_hz(), self.mode_max_hz or 0.0)
+        return 1.0 / (self.steps_per_period * f)
 
     def output_every(self) -> int:
         """Steps between samples."""
@@ -132,6 +155,8 @@ class RunSettings:
         h = self.step()
         field = "runup.step_s" if self.step_s is not None else "runup.steps_per_period"
         w = 2 * np.pi * f_max_mode_hz
+        if self.solver == "auto":
+            raise ValueError("resolve solver='auto' first (RunSettings.resolved)")
         if self.solver in EXPLICIT_STABILITY:
             bound = STABILITY_MARGIN * EXPLICIT_STABILITY[self.solver] / w
             if h > bound:
