@@ -115,10 +115,12 @@ def symbolic_spring_force(stop: AxisStop, esym):
     exudyn). Argument names are exactly those Exudyn's converter expects."""
     gp, gn, ks, w = stop.gap_pos_m, stop.gap_neg_m, stop.stop_stiffness_N_m, stop.smoothing_m
 
+    zero = esym.Real(0.0)  # IfThenElse wants symbolic operands, not Python floats
+
     def ramp(x):
         if w <= 0:
-            return esym.IfThenElse(x > 0.0, x, 0.0)
-        return esym.IfThenElse(x <= 0.0, 0.0, esym.IfThenElse(x < w, x * x * (0.5 / w), x - 0.5 * w))
+            return esym.IfThenElse(x > 0.0, x, zero)
+        return esym.IfThenElse(x <= 0.0, zero, esym.IfThenElse(x < w, x * x * (0.5 / w), x - 0.5 * w))
 
     def springForce(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
         return stiffness * deltaL + damping * deltaL_t + ks * (ramp(deltaL - gp) - ramp(-deltaL - gn))

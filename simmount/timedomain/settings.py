@@ -5,6 +5,7 @@ All keys are optional; see docs/runup.md for the table with units and defaults.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -142,7 +143,8 @@ class RunSettings:
         if self.step_s is not None:
             return self.step_s
         f = max(self.speed_profile().max_excitation_hz(), self.mode_max_hz or 0.0)
-        return 1.0 / (self.steps_per_period * f)
+        t = self.simulated_s
+        return t / math.ceil(t * self.steps_per_period * f)  # a whole number of steps in the run
 
     def output_every(self) -> int:
         """Steps between samples."""

@@ -1,0 +1,135 @@
+"""The .rrd of a run read back: values, blueprint, SDK version, faults, Ctrl-C."""
+
+from __future__ import annotations
+
+import os
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rerun")
+pytest.importorskip("exudyn")
+
+from simmount.errors import SimulationError  # noqa: E402
+from simmount.io.fields import Table  # noqa: E402
+from simmount.recording import SDK_VERSION, read_recording  # noqa: E402
+from simmount.timedomain import RunSettings, run, run_scenario  # noqa: E402
+from simmount.timedomain.runup import unique_log_path  # noqa: E402
+from test_timedomain_model import UNBALANCE, make_system  # noqa: E402
+
+os.environ.setdefault("RERUN_STRICT", "1")
+
+SHORT = RunSettings(profile="linear", start_rpm=2000, stop_rpm=4000, duration_s=0.6, chunk_s=0.25)
+
+
+def _scalars(d, entity):
+    """Concatenated Scalars column (S, k) and the time index [ns] of one entity."""
+    e = d[entity]
+    vals = np.concatenate([np.asarray(c.to_pylist(), dtype=object) for c in e["Scalars:scalars"]])
+    vals = np.array([np.asarray(v, float) for v in vals])
+    t = np.concatenate([np.asarray(c.cast("int64").to_numpy()) for c in e["time"]])
+    return vals, t
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rrd") / "run.rrd"
+    system = make_system()
+    r = run(system, UNBALANCE, SHORT, name="unit", out=path)
+    return system, r, read_recording(path)
+
+
+def test_logged_values_equal_simulated(recorded):
+    """Read-back is bit-exact for float64 columns and ns time stamps (columnar logging)."""
+    system, r, d = recorded
+    h = r.history
+    vals, t = _scalars(d, "/mounts/mount2/force_global")
+    order = np.argsort(t, kind="stable")
+    np.testing.assert_array_equal(vals[order], h.mount_force[1].T)
+    np.testing.assert_array_equal(t[order], np.round(h.time_s * 1e9).astype(np.int64))
+    vals, _ = _scalars(d, "/response/passenger_centre/acceleration")
+    assert vals.shape == (h.n_samples, 3)
+    vals, _ = _scalars(d, "/foundation/modal")
+    assert vals.shape == (h.n_samples, system.foundation.n_modes)
+
+
+def test_blueprint_version_and_complete_flag(recorded):
+    system, r, d = recorded
+    assert d["__blueprint__"]
+    props = d["/__properties/simmount"]
+    text = str({k: [c.to_pylist() for c in v] for k, v in props.items()})
+    assert SDK_VERSION in text and "True" in text  # complete = True in the last property write
+    assert r.complete and r.versions["rerun_sdk"] == SDK_VERSION
+    assert "/world/engine" in d and "/envelope/mount1/core" in d and "/summary" in d
+    assert "rpm" in d["/mounts/mount1/force_global"]  # monotonic run-up: second timeline
+
+
+def _is_incomplete(path) -> bool:
+    d = read_recording(path)
+    text = str({k: [c.to_pylist() for c in v] for k, v in d["/__properties/simmount"].items()})
+    summary = str([c.to_pylist() for c in d["/summary"]["TextDocument:text"]])
+    return "False" in text and "INCOMPLETE" in summary
+
+
+def test_divergence_finalises_incomplete_file(tmp_path, monkeypatch):
+    """NaN in the second chunk → SimulationError; the .rrd is valid and marked incomplete."""
+    import simmount.timedomain.exudyn_model as ex
+
+    orig = ex.ChunkSolver.read
+    calls = {"n": 0}
+
+    def bad_read(self, first):
+        out = orig(self, first)
+        calls["n"] += 1
+        if calls["n"] == 2:
+            out["force_vec"][:, :, :, -1] = np.nan
+        return out
+
+    monkeypatch.setattr(ex.ChunkSolver, "read", bad_read)
+    path = tmp_path / "div.rrd"
+    with pytest.raises(SimulationError, match="diverged"):
+        run(make_system(), UNBALANCE, SHORT, out=path)
+    assert _is_incomplete(path)
+    vals, _ = _scalars(read_recording(path), "/engine/translation")
+    assert len(vals) > 0  # the chunks before the fault are in the file
+
+
+def test_ctrl_c_finalises_and_reraises(tmp_path):
+    path = tmp_path / "int.rrd"
+
+    def progress(done, eta):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run(make_system(), UNBALANCE, SHORT, out=path, progress=progress)
+    assert _is_incomplete(path)
+
+
+def test_unique_log_paths_never_overwrite(tmp_path):
+    from datetime import datetime, timezone
+
+    now = datetime(2026, 1, 2, 3, 4, 5, tzinfo=timezone.utc)
+    a = unique_log_path("jeep", tmp_path, now)
+    b = unique_log_path("jeep", tmp_path, now)
+    assert a != b and a.name == "run-jeep-20260102T030405Z.rrd" and b.name == "run-jeep-20260102T030405Z-1.rrd"
+
+
+def test_run_scenario_interface_and_json(tmp_path, monkeypatch):
+    """The CLI's entry point on a Scenario-like object: [runup] table, overrides, JSON keys."""
+    monkeypatch.chdir(tmp_path)
+    system = make_system()
+    sc = SimpleNamespace(name="unit", path=tmp_path / "s.toml", system=system, unbalance=UNBALANCE,
+                         sections={"runup": Table({"duration_s": 5.0, "chunk_s": 0.25}, "s.toml", "runup")},
+                         mount_extras={})
+    seen = []
+    rep = run_scenario(sc, rpm=(3000.0, 3600.0), duration_s=0.5, progress=lambda f, e: seen.append((f, e)))
+    j = rep.to_json()
+    for k in ("rrd", "wall_s", "simulated_s", "steps", "peak_mount_force_N", "crosscheck", "complete"):
+        assert k in j
+    assert set(j["peak_mount_force_N"]) == set(system.mount_names)
+    assert {"eig_max_rel_err", "envelope_median_ratio"} <= set(j["crosscheck"])
+    assert j["simulated_s"] == pytest.approx(0.5)
+    assert j["rrd"].startswith("logs/run-unit-") and (tmp_path / j["rrd"]).stat().st_size > 0
+    assert seen and seen[-1][0] == pytest.approx(1.0)
+    assert "rerun " + j["rrd"] in rep.summary_text()

@@ -1,0 +1,113 @@
+"""Speed profiles, integrated crank phase, Eq. (12) force history, run settings."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.integrate
+
+from simmount.errors import InputError
+from simmount.excitation import second_order_force
+from simmount.io.fields import Table
+from simmount.timedomain.settings import RunSettings, parse_runup
+from simmount.timedomain.speed_profile import SpeedProfile, force_history
+from test_timedomain_model import UNBALANCE
+
+
+def test_linear_phase_is_closed_form():
+    """φ(t) = ω₀ t + α t²/2 for a linear run-up (closed form); round-off only."""
+    p = SpeedProfile.linear(600, 6000, 20.0)
+    t = np.linspace(0, 20, 1001)
+    w0, a = 600 * np.pi / 30, (6000 - 600) * np.pi / 30 / 20
+    np.testing.assert_allclose(p.phase(t), w0 * t + 0.5 * a * t * t, rtol=1e-13, atol=1e-9)
+    np.testing.assert_allclose(p.rpm(t), 600 + 270 * t, rtol=1e-13)
+
+
+def test_table_phase_is_integral_of_speed():
+    """φ of an rpm(t) table equals ∫ω dt (scipy quad, independent) and is C¹ at the rows."""
+    p = SpeedProfile.table([0, 1.0, 2.5, 4.0], [800, 3000, 3000, 1500])
+    for t in (0.3, 1.0, 1.7, 3.2, 4.0, 5.0):
+        want = scipy.integrate.quad(lambda s: float(p.omega(s)), 0, t, points=[1.0, 2.5, 4.0], limit=200)[0]
+        assert p.phase(t) == pytest.approx(want, rel=1e-10)
+    eps = 1e-9
+    for tb in (1.0, 2.5):
+        assert p.phase(tb + eps) == pytest.approx(p.phase(tb - eps), abs=1e-6)
+        assert p.omega(tb + eps) == pytest.approx(p.omega(tb - eps), rel=1e-6)
+
+
+def test_force_history_and_derivative():
+    """F_z = 4 M_p R² ω² / L cos 2φ (Eq. 12); dF_z/dt vs a central difference (O(h²))."""
+    p = SpeedProfile.linear(1000, 5000, 4.0, ramp_s=0.3)
+    t = np.linspace(0.01, 3.9, 400)
+    f, ft = force_history(UNBALANCE, p, t)
+    s, _ = p.ramp(t)
+    np.testing.assert_allclose(f, s * second_order_force(UNBALANCE, p.omega(t)) * np.cos(2 * p.phase(t)), rtol=1e-12)
+    h = 1e-6
+    fd = (force_history(UNBALANCE, p, t + h)[0] - force_history(UNBALANCE, p, t - h)[0]) / (2 * h)
+    np.testing.assert_allclose(ft, fd, rtol=1e-5, atol=1e-4 * np.abs(f).max())
+
+
+def test_ramp_is_smooth_and_bounded():
+    p = SpeedProfile.constant(3000, 2.0, ramp_s=0.5)
+    s, ds = p.ramp(np.array([0.0, 0.25, 0.5, 1.0]))
+    np.testing.assert_allclose(s, [0.0, 0.5, 1.0, 1.0], atol=1e-15)
+    assert ds[0] == 0 and ds[2] == 0  # C¹: zero slope at both ends
+
+
+def test_bad_profiles_rejected():
+    with pytest.raises(ValueError):
+        SpeedProfile.table([0, 1, 1], [1000, 2000, 3000])
+    with pytest.raises(ValueError):
+        SpeedProfile.linear(0, 3000, 1.0)
+
+
+def _table(d):
+    return Table(d, "scen.toml", "runup")
+
+
+def test_parse_runup_defaults_and_overrides():
+    st = parse_runup(_table({}))
+    assert (st.profile, st.start_rpm, st.stop_rpm, st.duration_s, st.solver) == ("linear", 600.0, 6000.0, 20.0, "auto")
+    st = parse_runup(_table({"profile": "table", "table_time_s": [0, 2, 5], "table_rpm": [900, 2500, 2500],
+                             "solver": "rk44", "step_s": 2e-4, "damping": "physical"}))
+    assert st.speed_profile().duration_s == 5.0
+    assert st.step() == 2e-4
+    assert st.with_rpm(2000, 2000).profile == "constant"
+
+
+@pytest.mark.parametrize("data, field", [
+    ({"stepsize": 1e-4}, "runup.stepsize"),
+    ({"solver": "euler"}, "runup.solver"),
+    ({"step_s": -1.0}, "runup.step_s"),
+    ({"profile": "table", "table_time_s": [1, 2], "table_rpm": [900, 1000]}, "runup.table_time_s"),
+    ({"profile": "table", "table_time_s": [0, 2], "table_rpm": [900]}, "runup.table_rpm"),
+])
+def test_parse_runup_errors_name_the_field(data, field):
+    with pytest.raises(InputError) as e:
+        parse_runup(_table(data))
+    assert e.value.field == field and "scen.toml" in str(e.value)
+
+
+def test_step_too_large_for_highest_mode():
+    """RK44 is unstable beyond |ωh| = 2√2; with the 0.5 margin a 194.4 Hz mode needs
+    h ≤ 1.41/(2π·194.4) = 1.16e-3 s (closed form)."""
+    st = RunSettings(solver="rk44", step_s=2e-3)
+    with pytest.raises(InputError) as e:
+        st.check_step(194.4, file="scen.toml")
+    assert e.value.field == "runup.step_s" and "194.4 Hz" in str(e.value)
+    RunSettings(solver="rk44", step_s=1.1e-3, profile="constant", speed_rpm=600).check_step(194.4)
+    with pytest.raises(InputError, match="steps per period of the highest coupled mode"):
+        RunSettings(solver="generalized_alpha", step_s=1e-3).check_step(194.4)
+    with pytest.raises(InputError) as e:
+        RunSettings(solver="rk44", step_s=1e-4, output_rate_hz=500.0).check_step(50.0)
+    assert e.value.field == "runup.output_rate_hz"
+
+
+def test_auto_solver_choice():
+    """auto → RK67 when a mode lies in [0.5, 1.05] f_exc,max (200 Hz here), else RK44."""
+    st = RunSettings()
+    assert st.resolved([5.0, 60.0]).solver == "rk44"
+    assert st.resolved([5.0, 150.0]).solver == "rk67"
+    assert st.resolved([5.0, 150.0]).step() == pytest.approx(1 / 2000)
+    assert st.resolved([5.0, 400.0]).step() == pytest.approx(1 / 4000)  # the mode sets the step
+    assert 20.0 / RunSettings(mode_max_hz=194.4).step() == pytest.approx(38880)  # whole steps: ceil(20·10·194.4)
