@@ -110,4 +110,4 @@ def test_auto_solver_choice():
     assert st.resolved([5.0, 150.0]).solver == "rk67"
     assert st.resolved([5.0, 150.0]).step() == pytest.approx(1 / 2000)
     assert st.resolved([5.0, 400.0]).step() == pytest.approx(1 / 4000)  # the mode sets the step
-    assert 20.0 / RunSettings(mode_max_hz=194.4).step() == pytest.approx(38880)  # whole steps: ceil(20·10·194.4)
+    assert 20.0 / RunSettings(mode_max_hz=233.3).step() == pytest.approx(46660)  # whole steps: ceil(20·10·233.3)
