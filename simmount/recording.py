@@ -174,8 +174,25 @@ class RunRecorder:
             idx.append(rr.TimeColumn("rpm", sequence=np.round(rpm).astype("int64")))
         return idx
 
-    def log_chunk(self, h, frames_per_s: float) -> None:
-        """Log one chunk of a `TimeHistory` (columnar) and its 3D frames."""
+    def log_chunk(self, h, frames_per_s: float, flush_samples: int = 8000) -> None:
+        """Buffer one chunk of a `TimeHistory`; log the buffer (columnar, with its 3D
+        frames) once it holds ``flush_samples`` samples — fewer, larger
+        ``send_columns`` calls. `flush` / `finish` log the rest."""
+        self._fps = frames_per_s
+        self._buf = getattr(self, "_buf", [])
+        self._buf.append(h)
+        if sum(b.n_samples for b in self._buf) >= flush_samples:
+            self.flush()
+
+    def flush(self) -> None:
+        """Log the buffered chunks now."""
+        buf = getattr(self, "_buf", [])
+        if not buf:
+            return
+        self._buf = []
+        self._log(type(buf[0]).concat(buf) if len(buf) > 1 else buf[0], self._fps)
+
+    def _log(self, h, frames_per_s: float) -> None:
         s = self.system
         if not self._bp_logged:
             scale = self.display_scale
@@ -254,6 +271,7 @@ class RunRecorder:
 
     def log_envelope(self, env: dict) -> None:
         """Run-up envelope (time and rpm) beside the core's |F|(rpm) (rpm only)."""
+        self.flush()
         if not self._bp_logged:
             return
         rec = self.rec
@@ -275,6 +293,7 @@ class RunRecorder:
         """Write the summary, mark complete/incomplete and finalise the file (idempotent)."""
         if self._finished:
             return
+        self.flush()
         if not self._bp_logged:
             self.display_scale = self.display_scale or 1.0
             self.arrow_scale = self.arrow_scale or 1e-3

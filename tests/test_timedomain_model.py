@@ -84,3 +84,25 @@ def test_interface_transform_is_exact():
     t = ex._interface_transform(phi_b)
     np.testing.assert_allclose(phi_b @ t, np.hstack([np.eye(9), np.zeros((9, 15))]), atol=1e-12)
     assert np.linalg.cond(t) < 1e6
+
+
+@pytest.mark.parametrize("damping", ["modal", "physical"])
+def test_equation_accelerations_equal_exudyn_accelerations(damping):
+    """The response accelerations evaluated from the foundation's equation of motion
+    ("equation", the default) equal Exudyn's own end-of-step accelerations
+    ("exudyn") sample by sample — same states, same rows; 1e-9 of the peak covers
+    the different floating-point order of operations."""
+    from simmount.timedomain.speed_profile import SpeedProfile
+
+    system = make_system()
+    prof = SpeedProfile.linear(2000, 5000, 0.3)
+    out = {}
+    for acc in ("equation", "exudyn"):
+        model = ex.build_model(system, UNBALANCE, prof, damping, accelerations=acc)
+        cs = ex.ChunkSolver(model, "rk44", 2.5e-4, 1)
+        cs.solve(0.3)
+        out[acc] = cs.read(first=True)
+    np.testing.assert_array_equal(out["equation"]["z_f"], out["exudyn"]["z_f"])  # same trajectory
+    a, b = out["equation"]["z_f_tt"], out["exudyn"]["z_f_tt"]
+    assert np.abs(b).max() > 0
+    np.testing.assert_allclose(a, b, atol=1e-9 * np.abs(b).max())

@@ -91,6 +91,8 @@ class ExudynModel:
     connectors: list
     sensors: dict
     keep_alive: list = field(default_factory=list)
+    accelerations: str = "equation"
+    foundation_rows: dict | None = None
 
     @property
     def n_coords(self) -> int:
@@ -138,6 +140,7 @@ def build_model(
     profile: SpeedProfile,
     damping: str = "modal",
     nonlinear: dict | None = None,
+    accelerations: str = "equation",
 ) -> ExudynModel:
     """Build the Exudyn system of `system` under the forcing of `profile`.
 
@@ -148,6 +151,14 @@ def build_model(
     nonlinear : dict, optional
         ``{mount name: MountNonlinearity}``; those mounts' connectors get a symbolic
         spring-force user function (time domain only).
+    accelerations : {"equation", "exudyn"}
+        How the foundation accelerations (response-point accelerations) are output:
+        "exudyn" records Exudyn's end-of-step accelerations, which costs explicit
+        schemes a fifth right-hand-side evaluation per step (~20 % of the run);
+        "equation" evaluates the foundation's own equation of motion at each sample
+        with Exudyn's recorded states and mount forces, M_ff z̈_f = F_mounts − K_ff z_f −
+        (D ż)_f — the same linear rows Exudyn integrates, so equal to round-off
+        (tested).
     """
     mats = assemble(system)
     f = system.foundation
@@ -281,17 +292,32 @@ def build_model(
                                                  writeToFile=False)) for oc in row] for row in connectors],
         "found": [],
         "found_acc": [],
+        "found_vel": [],
     }
+    if accelerations == "equation":
+        # the engine node's ODE2 velocity coordinates, on which the modal damping matrix acts
+        sens["eng_coords_t"] = mbs.AddSensor(eii.SensorNode(nodeNumber=n_eng, outputVariableType=OVT.Coordinates_t,
+                                                            storeInternal=True, writeToFile=False))
+    elif accelerations != "exudyn":
+        raise ValueError(f"accelerations must be 'equation' or 'exudyn', got {accelerations!r}")
     for k, nd in enumerate(nodes):
         is_gen = n_gen > 0 and k == len(nodes) - 1
         sens["found"].append(mbs.AddSensor(eii.SensorNode(
             nodeNumber=nd, outputVariableType=OVT.Coordinates if is_gen else OVT.Displacement,
             storeInternal=True, writeToFile=False)))
-        sens["found_acc"].append(mbs.AddSensor(eii.SensorNode(
-            nodeNumber=nd, outputVariableType=OVT.Coordinates_tt if is_gen else OVT.Acceleration,
-            storeInternal=True, writeToFile=False)))
+        if accelerations == "exudyn":
+            sens["found_acc"].append(mbs.AddSensor(eii.SensorNode(
+                nodeNumber=nd, outputVariableType=OVT.Coordinates_tt if is_gen else OVT.Acceleration,
+                storeInternal=True, writeToFile=False)))
+        else:
+            sens["found_vel"].append(mbs.AddSensor(eii.SensorNode(
+                nodeNumber=nd, outputVariableType=OVT.Coordinates_t if is_gen else OVT.Velocity,
+                storeInternal=True, writeToFile=False)))
     mbs.Assemble()
-    return ExudynModel(mbs, sc, system, damping, g, tf, connectors, sens, keep)
+    fd = None
+    if n > 0:
+        fd = {"m_inv": np.linalg.inv(big_m[6:, 6:]), "k": big_k[6:, 6:], "d": None if dz is None else dz[6:, :]}
+    return ExudynModel(mbs, sc, system, damping, g, tf, connectors, sens, keep, accelerations, fd)
 
 
 def linearised_frequencies(model: ExudynModel) -> np.ndarray:
@@ -327,7 +353,7 @@ class ChunkSolver:
         ss.solution.sensors.writePeriod = output_every * step_s * (1 - 1e-6)
         ss.linearSolver.solverType = exu.LinearSolverType.EigenDense
         ss.show.computationTime = False
-        ti.explicit.computeEndOfStepAccelerations = True
+        ti.explicit.computeEndOfStepAccelerations = model.accelerations == "exudyn"
         ti.newton.useModifiedNewton = True
         ti.newton.relativeTolerance = 1e-6
         ti.generalizedAlpha.spectralRadius = 0.9
@@ -354,6 +380,23 @@ class ChunkSolver:
         self.t = ti.endTime
         self.steps += nsteps
 
+    def _foundation_acceleration(self, out: dict, get) -> np.ndarray:
+        """z̈_f from the foundation rows of the equations of motion (see `build_model`)."""
+        fr = self.model.foundation_rows
+        zf = out["z_f"]
+        zf_t = np.vstack([get(i)[:, 1:].T for i in self.model.sensors["found_vel"]])
+        nm = out["force_vec"].shape[0]
+        f_ext = np.zeros_like(zf)
+        f_ext[: 3 * nm] = out["force_vec"].sum(axis=1).reshape(3 * nm, -1)  # force on each interface node
+        # einsum, not BLAS: a threaded OpenBLAS gemm here spins its worker threads,
+        # which then steal the (shared, 2-core) CPU from the next Exudyn chunk
+        mv = lambda a, b: np.einsum("ij,js->is", a, b)  # noqa: E731
+        rhs = f_ext - mv(fr["k"], zf)
+        if fr["d"] is not None:  # rows (n, 6 + n): engine columns are zero in the physical model
+            z_t = np.vstack([get(self.model.sensors["eng_coords_t"])[:, 1:7].T, zf_t])
+            rhs -= mv(fr["d"], z_t)
+        return mv(fr["m_inv"], rhs)
+
     def read(self, first: bool) -> dict:
         """Sensor data of the last chunk (its first sample dropped unless ``first``).
 
@@ -374,7 +417,10 @@ class ChunkSolver:
         out["deflection_local"] = np.array([[get(i)[:, 1] - SPRING_LENGTH_M for i in row] for row in s["dist"]])
         if s["found"]:
             out["z_f"] = np.vstack([get(i)[:, 1:].T for i in s["found"]])
-            out["z_f_tt"] = np.vstack([get(i)[:, 1:].T for i in s["found_acc"]])
+            if self.model.accelerations == "exudyn":
+                out["z_f_tt"] = np.vstack([get(i)[:, 1:].T for i in s["found_acc"]])
+            else:
+                out["z_f_tt"] = self._foundation_acceleration(out, get)
         else:
             out["z_f"] = out["z_f_tt"] = np.zeros((0, len(out["time_s"])))
         return out

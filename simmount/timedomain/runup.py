@@ -88,8 +88,9 @@ def _history_from_chunk(system: MountSystem, model, profile: SpeedProfile, unbal
     d_glob = np.einsum("mia,mas->mis", rot, d_loc)
     n = system.foundation.n_modes
     if n:
-        q = model.t_found @ raw["z_f"]
-        qtt = model.t_found @ raw["z_f_tt"]
+        # einsum, not BLAS gemm: see exudyn_model.ChunkSolver._foundation_acceleration
+        q = np.einsum("ij,js->is", model.t_found, raw["z_f"])
+        qtt = np.einsum("ij,js->is", model.t_found, raw["z_f_tt"])
         phi_r = np.array([system.foundation.shape_at(p) for p in system.response_points]).reshape(-1, 3, n)
         rd = np.einsum("pik,ks->pis", phi_r, q)
         ra = np.einsum("pik,ks->pis", phi_r, qtt)
@@ -111,6 +112,7 @@ class RunReport:
     error: str | None
     wall_s: float
     solve_wall_s: float
+    integration_wall_s: float
     record_wall_s: float
     simulated_s: float
     steps: int
@@ -132,6 +134,7 @@ class RunReport:
             "error": self.error,
             "wall_s": round(self.wall_s, 4),
             "solve_wall_s": round(self.solve_wall_s, 4),
+            "integration_wall_s": round(self.integration_wall_s, 4),
             "record_wall_s": round(self.record_wall_s, 4),
             "simulated_s": self.simulated_s,
             "steps": self.steps,
@@ -154,7 +157,8 @@ class RunReport:
             f"  speed {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm ({s.profile}), start {s.start}, "
             f"damping {s.damping}",
             f"  {s.solver}, h = {s.step():.3g} s, {self.steps} steps, {self.simulated_s:.3g} s simulated in "
-            f"{self.wall_s:.2f} s (solve {self.solve_wall_s:.2f} s, recording {self.record_wall_s:.2f} s)",
+            f"{self.wall_s:.2f} s (Exudyn integration {self.integration_wall_s:.2f} s, recording "
+            f"{self.record_wall_s:.2f} s)",
         ]
         for k, v in self.peak_mount_force_N.items():
             lines.append(f"  peak |F| mount {k}: {v:.1f} N")
@@ -268,13 +272,16 @@ def run(system: MountSystem, unbalance: Unbalance, settings: RunSettings, nonlin
     error = None
     complete = False
     rec_wall = 0.0
+    int_wall = 0.0
     limits = _stop_limits(system, nonlinear)
     try:
         k = 0
         while solver.t < t_total - 0.5 * h:
             t_end = min(t_total, solver.t + settings.chunk_s)
+            ti = time.perf_counter()
             solver.solve(t_end)
             raw = solver.read(first=(k == 0))
+            int_wall += time.perf_counter() - ti
             part = _history_from_chunk(system, model, profile, unbalance, raw)
             k += 1
             bad = _fault(part, limits, system)
@@ -320,6 +327,7 @@ def run(system: MountSystem, unbalance: Unbalance, settings: RunSettings, nonlin
 
     report = RunReport(
         scenario=name, rrd=rrd, complete=complete, error=error, wall_s=0.0, solve_wall_s=solve_wall,
+        integration_wall_s=int_wall,
         record_wall_s=rec_wall, simulated_s=float(hist.time_s[-1]) if hist is not None else 0.0,
         steps=solver.steps, samples=hist.n_samples if hist is not None else 0, settings=settings,
         peak_mount_force_N=peaks, peak_response_disp_m=peaks_u, crosscheck=cc, nonlinear=nl_report,

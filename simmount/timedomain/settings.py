@@ -90,7 +90,7 @@ class RunSettings:
     steps_per_period: float = 10.0
     output_rate_hz: float | None = None
     damping: str = "modal"
-    chunk_s: float = 0.25
+    chunk_s: float = 0.5
     nonlinear: bool = True
     crosscheck: bool = True
     frames_per_s: float = 50.0
