@@ -84,12 +84,14 @@ def _plots(sc, problems, results) -> list:
 
     p0 = problems[0]
     speed = p0.speed_rpm
-    curves = {"initial": response_amplitude(sc.system, sc.unbalance, speed, p0.response_point)}
+    fine = np.arange(speed[0], speed[-1] + 0.25, 0.5)  # 0.5 rpm: resolves the 0.3 %-damped peaks for the eye
+    curves = {"initial": response_amplitude(sc.system, sc.unbalance, fine, p0.response_point, resonances=False)[1]}
     for p, r in zip(problems, results):
-        s = apply_design(p.space, p.system, p.space.from_unit(p.space.to_unit(list(r.final[k] for k in p.space.names))))
-        curves[f"case {r.case} ({r.reduction_pct:.1f} %)"] = response_amplitude(s, sc.unbalance, speed, p.response_point)
+        s = apply_design(p.space, p.system, np.array([r.final[k] for k in p.space.names]))
+        curves[f"case {r.case} ({r.reduction_pct:.1f} %)"] = response_amplitude(s, sc.unbalance, fine, p.response_point,
+                                                                               resonances=False)[1]
     tag = "-".join(str(r.case) for r in results)
-    out = [plot_response_cases(speed, curves, unique_path("logs", f"optimize-{sc.name}-case{tag}-response", ".png"),
+    out = [plot_response_cases(fine, curves, unique_path("logs", f"optimize-{sc.name}-case{tag}-response", ".png"),
                                f"{sc.name}: passenger-compartment |z|, initial vs optimum (coupled model)")]
     last_p, last_r = problems[-1], results[-1]
     s_opt = apply_design(last_p.space, last_p.system, np.array([last_r.final[k] for k in last_p.space.names]))

@@ -82,31 +82,54 @@ class Evaluation:
         return all(g <= 1e-9 for g, _ in self.constraints.values())
 
 
-def response_amplitude(system: MountSystem, unbalance: Unbalance, speed_rpm, point: str, coupled: bool = True):
-    """|z| of ``point`` over the speeds [m], shape (S,) — the lean path of the optimiser.
+def _with_resonances(speed_rpm, omega_n) -> np.ndarray:
+    """The speed grid plus the speeds whose 2nd order hits a natural frequency in the range.
+
+    With ζ = 0.3 % a resonance peak is 2ζf wide (0.2 Hz, 6 rpm at 35 Hz): a 10 rpm grid
+    can miss it, and an optimiser would learn to park resonances between grid points.
+    Adding Ω = ω_n (the peak of a lightly damped mode to O(ζ²)) makes max over the
+    grid the max over the continuous range.
+    """
+    rpm_n = np.asarray(omega_n) / (2 * np.pi) * 30.0
+    inside = rpm_n[(rpm_n > speed_rpm[0]) & (rpm_n < speed_rpm[-1])]
+    return np.union1d(speed_rpm, inside)
+
+
+def response_amplitude(system: MountSystem, unbalance: Unbalance, speed_rpm, point: str, coupled: bool = True,
+                       resonances: bool = True) -> tuple:
+    """|z| of ``point`` over the speeds [m] — the lean path of the optimiser.
 
     ``coupled=False``: the case-1 model (engine on rigid ground; its mount forces drive the
     foundation), as `simmount.response.rigid_foundation_response`.
+
+    Returns
+    -------
+    speed_rpm, z : ndarray, shape (S',)
+        The speeds (the grid plus, with ``resonances``, the resonance speeds inside it,
+        see `_with_resonances`) and the amplitudes there.
     """
-    omega = excitation_frequency(speed_rpm)
-    amp = second_order_force(unbalance, crank_speed(speed_rpm))
+    speed_rpm = np.asarray(speed_rpm, float)
     j = system.response_points.index(point)
     zeta = system.modal_damping_ratio
     if coupled:
         mats = assemble(system, with_damping=False)
         wn, u = undamped_modes(mats.m, mats.k)
+        sp = _with_resonances(speed_rpm, wn) if resonances else speed_rpm
+        omega = excitation_frequency(sp)
         load = engine_load(system, engine_load_shape(unbalance))
         z = modal_frf(mats.response_phi[j, 2][None, :], u, wn, np.full(wn.shape, zeta), load, omega)[0]
-        return np.abs(z) * amp
+        return sp, np.abs(z) * second_order_force(unbalance, crank_speed(sp))
     rigid = system.with_rigid_foundation()
     mats = assemble(rigid, with_damping=False)
     wn, u = undamped_modes(mats.m, mats.k)
+    sp = _with_resonances(speed_rpm, np.concatenate([wn, system.foundation.omega])) if resonances else speed_rpm
+    omega = excitation_frequency(sp)
     nm = len(system.mounts)
     defl = modal_frf(mats.mount_b.reshape(3 * nm, 6), u, wn, np.full(wn.shape, zeta), engine_load_shape(unbalance),
                      omega).reshape(nm, 3, -1)
-    force = np.einsum("mij,mjs->mis", mats.mount_k, defl) * amp
+    force = np.einsum("mij,mjs->mis", mats.mount_k, defl) * second_order_force(unbalance, crank_speed(sp))
     z = foundation_response_to_mount_forces(system, force, omega)[j, 2]
-    return np.abs(z)
+    return sp, np.abs(z)
 
 
 def evaluate(problem: Problem, x) -> Evaluation:
@@ -116,11 +139,11 @@ def evaluate(problem: Problem, x) -> Evaluation:
     design = {name: (v[f"S{i}"], v[f"d{i}"]) for i, name in enumerate(problem.space.mount_names, start=1)}
     g = constraint_values(s, design, problem.load_cases, problem.limits)
     rz = float(response_amplitude(s, problem.unbalance, problem.speed_rpm, problem.response_point,
-                                  problem.coupled).max())
+                                  problem.coupled)[1].max())
     return Evaluation(rz, exterior_penalty(g, problem.weights), g)
 
 
 def coupled_rz_max(problem: Problem, x) -> float:
     """|RZ|max of design ``x`` in the coupled model (how every case is finally judged)."""
     s = apply_design(problem.space, problem.system, x)
-    return float(response_amplitude(s, problem.unbalance, problem.speed_rpm, problem.response_point, True).max())
+    return float(response_amplitude(s, problem.unbalance, problem.speed_rpm, problem.response_point, True)[1].max())
