@@ -175,6 +175,8 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--method", choices=("nelder-mead", "global"), default="nelder-mead")
     o.add_argument("--json", action="store_true")
     o.add_argument("--plot", action="store_true", help="write PNG figures into logs/")
+    o.add_argument("--check-time", action="store_true",
+                   help="check initial and optimum in Exudyn (dwells at the peaks, run-ups recorded to Rerun)")
     o.set_defaults(func=cmd_optimize)
     return p
 

@@ -58,6 +58,14 @@ def optimize_command(sc, args) -> int:
         problems.append(p)
         results.append(r)
     written = [write_optimum(sc, r) for r in results]
+    checks = []
+    if args.check_time:
+        from .timecheck import time_domain_check
+
+        for p, r in zip(problems, results):
+            if not args.json:
+                print(f"case {r.case}: time-domain check (Exudyn dwells and run-ups)...", file=sys.stderr)
+            checks.append(time_domain_check(p, r, name=f"optimize-{sc.name}"))
     plots = _plots(sc, problems, results) if args.plot else []
     if args.json:
         outs = []
@@ -65,6 +73,8 @@ def optimize_command(sc, args) -> int:
             o = r.to_json()
             o["scenario_out"] = str(w)
             o["plots"] = [str(p) for p in plots]
+            if checks:
+                o["time_domain"] = checks[len(outs)]
             outs.append(o)
         print(json.dumps(outs[0] if len(outs) == 1 else {"cases": outs}))
     else:
@@ -73,6 +83,11 @@ def optimize_command(sc, args) -> int:
         for r, w in zip(results, written):
             print(f"\ncase {r.case}: worst constraint {r.to_json()['worst_constraint']}")
             print(f"optimal design written to {w}  (try: simmount frf {w})")
+        for r, c in zip(results, checks):
+            print(f"\ncase {r.case} in the time domain (Exudyn): |RZ|max {c['dwell_peak_initial_m']:.4e} m -> "
+                  f"{c['dwell_peak_final_m']:.4e} m, reduction {c['reduction_pct_time']:.1f} % "
+                  f"(frequency domain {c['reduction_pct_freq']:.1f} %, difference {c['difference_points']:+.2f} points)")
+            print(f"  run-ups recorded: {', '.join(x for x in c['rrd'] if x)}")
         for p in plots:
             print(f"wrote {p}")
     return 0
