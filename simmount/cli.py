@@ -24,6 +24,37 @@ def _load(args):
     return load_scenario(args.scenario or default_scenario())
 
 
+def _full_comparison(sc) -> tuple:
+    """Tables 1–2 and Fig. 4 against the built-in structure's full FE model."""
+    import numpy as np
+
+    from .io.paths import unique_path
+    from .plots.structure import plot_fig4
+    from .structure.report import fig4_data, format_table1, format_table2, table1_rows, table2_rows
+
+    if sc.structure is None:
+        raise InputError(sc.path, "foundation.kind", "is not \"structure\"",
+                         'kind = "structure" (--full compares against the built-in FE model)')
+    n_modes = int(sc.source["foundation"].get("n_modes", 24))
+    t1 = table1_rows(sc.structure)
+    t2 = table2_rows(sc.structure, sc.system, n=30, n_modes=n_modes)
+    t2r = table2_rows(sc.structure, sc.system, n=30, n_modes=n_modes, correction="residual")
+    fig = fig4_data(sc.structure, sc.system, np.linspace(1.0, 200.0, 1200), "mount2", n_modes)
+    png = plot_fig4(fig["freq_hz"], fig["modal"], fig["full"], unique_path("logs", f"fig4-{sc.name}", ".png"),
+                    residual=fig["residual"])
+    extra = {
+        "full_fe_hz": [r["full_hz"] for r in t2],
+        "coupling_error_pct": [r["error_pct"] for r in t2],
+        "coupling_error_pct_residual": [r["error_pct"] for r in t2r],
+        "table1": t1,
+        "fig4_png": str(png),
+    }
+    text = [format_table1(t1), format_table2(t2, f"Table 2: coupled modes, modal coupling ({n_modes} modes) vs full model"),
+            format_table2(t2r, f"Table 2 with the residual-flexibility correction ({n_modes} modes + residual vectors)"),
+            f"wrote {png} (Fig. 4: force transmissibility through mount 2)"]
+    return extra, text
+
+
 def cmd_modes(args) -> int:
     from .io import report
     from .modes import coupled_modes, engine_rigid_modes, foundation_modes
@@ -38,9 +69,7 @@ def cmd_modes(args) -> int:
         report.energy_table(f"Coupled system, Eq. (11) ({sc.system.n_dof} DOF)", cpl),
     ]
     if args.full:
-        from .structure.cli_support import full_comparison
-
-        extra, extra_text = full_comparison(sc, cpl)
+        extra, extra_text = _full_comparison(sc)
         out.update(extra)
         text += extra_text
     if args.json:
