@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -92,7 +93,8 @@ def test_stop_raises_peak_force_and_reports_departure(linear_run):
     system, st, lin, d = linear_run
     dr = d[1, 2]
     stop = AxisStop(0.5 * dr, 0.5 * dr, 20 * system.mounts[1].stiffness[2], 0.05 * dr)
-    r = run(system, UNBALANCE, st, nonlinear={"mount2": MountNonlinearity((None, None, stop))}, record=False)
+    r = run(system, UNBALANCE, replace(st, crosscheck=True), nonlinear={"mount2": MountNonlinearity((None, None, stop))},
+            record=False)
     dep = r.nonlinear["peak_departure"]["mount2"]
     assert abs(dep) > 0.02, dep
     # along the run, Exudyn's axial force is the law at the recorded deflection
@@ -102,6 +104,7 @@ def test_stop_raises_peak_force_and_reports_departure(linear_run):
     want = system.mounts[1].stiffness[2] * d_r + stop.extra_force(d_r)
     np.testing.assert_allclose(h.mount_force_local[1, 2], want, atol=1e-4 * np.abs(want).max())
     assert np.abs(stop.extra_force(d_r)).max() > 0.1 * np.abs(want).max()  # the stop did engage
+    assert r.crosscheck["eig_max_rel_err"] < 1e-6  # linearised at δ = 0 inside the gaps: the linear modes
     far = AxisStop(2 * dr, 2 * dr, 1e7, 0.0)
     r2 = run(system, UNBALANCE, st, nonlinear={"mount2": MountNonlinearity((None, None, far))}, record=False)
     assert all(abs(v) < 5e-3 for v in r2.nonlinear["peak_departure"].values())

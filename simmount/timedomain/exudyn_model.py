@@ -3,8 +3,10 @@
 Built from the same `MountSystem` and `assemble()` matrices as the
 frequency-domain core, never from re-derived inputs:
 
-* engine: one ``ObjectRigidBody`` (mass, full inertia tensor about the CG, Tait–Bryan
-  node ``NodeRigidBodyRxyz`` — at zero rotation its angles are θ_cg of Eq. 5);
+* engine: one ``ObjectRigidBody`` (mass, full inertia tensor about the CG) on a
+  rotation-vector Lie-group node (Tait–Bryan angles when user functions are present,
+  see `ENGINE_NODE_LINEAR`); at zero rotation its rotation coordinates are θ_cg of
+  Eq. (5) to first order;
 * mounts: three scalar ``ObjectConnectorSpringDamper`` per mount, one along each
   principal axis p, q, r (reference length ``SPRING_LENGTH_M``, no preload). The
   engine-side marker sits at ``offset + L·n``, the foundation-side marker at the
@@ -29,6 +31,8 @@ frequency-domain core, never from re-derived inputs:
 
 from __future__ import annotations
 
+import contextlib
+import io
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -60,7 +64,14 @@ SOLVERS = {
     "trapezoidal": exu.DynamicSolverType.TrapezoidalIndex2,
 }
 EXPLICIT = ("rk44", "rk67")
-ENGINE_NODE = "NodeRigidBodyRotVecLG"
+# Engine node: the Lie-group rotation-vector node is ~40 % faster with the explicit
+# schemes than Tait–Bryan angles (measured here). But in Exudyn 1.13.6 the numerical
+# Jacobian that ComputeODE2Eigenvalues falls back to when any user function is present
+# is wrong with the Lie-group node (eigenfrequencies off by 2–14 %; time histories
+# agree with the Tait–Bryan model to 1e-6), so models with nonlinear (user-function)
+# mounts use Tait–Bryan angles, whose linearisation matches the core to ~1e-7.
+ENGINE_NODE_LINEAR = "NodeRigidBodyRotVecLG"
+ENGINE_NODE_USER_FUNCTIONS = "NodeRigidBodyRxyz"
 
 
 def version() -> str:
@@ -171,7 +182,10 @@ def build_model(
     # engine ------------------------------------------------------------
     e = system.engine
     inertia = RigidBodyInertia(mass=e.mass, inertiaTensor=e.inertia, com=[0, 0, 0], inertiaTensorAtCOM=True)
-    n_eng = mbs.AddNode(getattr(eii, ENGINE_NODE)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
+    nonlinear = nonlinear or {}
+    has_uf = any(nl.axes[a] is not None for m in system.mounts if (nl := nonlinear.get(m.name)) for a in range(3))
+    node_type = ENGINE_NODE_USER_FUNCTIONS if has_uf else ENGINE_NODE_LINEAR
+    n_eng = mbs.AddNode(getattr(eii, node_type)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
     o_eng = mbs.AddObject(
         eii.ObjectRigidBody(mass=e.mass, inertia=inertia.GetInertia6D(), centerOfMass=[0, 0, 0],
                             nodeNumber=n_eng)
@@ -240,7 +254,6 @@ def build_model(
         mbs.AddObject(eii.ObjectGenericODE2(**kwargs))
 
     # mounts ----------------------------------------------------------------
-    nonlinear = nonlinear or {}
     L = SPRING_LENGTH_M
     connectors = []
     for i, m in enumerate(system.mounts):
@@ -335,6 +348,16 @@ def set_initial_state(model: ExudynModel, x0: np.ndarray, v0: np.ndarray) -> Non
     model.mbs.systemData.SetODE2Coordinates_t(list(zt), configuration=ini)
 
 
+def _caused_by(err: BaseException, kind) -> bool:
+    seen = 0
+    while err is not None and seen < 10:
+        if isinstance(err, kind):
+            return True
+        err = err.__cause__ or err.__context__
+        seen += 1
+    return False
+
+
 class ChunkSolver:
     """Solves the model chunk by chunk; each call continues from the last state.
 
@@ -368,12 +391,19 @@ class ChunkSolver:
         ti.endTime = self.t + nsteps * self.h
         ti.numberOfSteps = nsteps
         mbs = self.model.mbs
+        log = io.StringIO()
         try:
-            ok = mbs.SolveDynamic(self.ss, solverType=SOLVERS[self.solver])
-        except RuntimeError as err:  # Exudyn raises on Newton failure / non-finite values
-            raise SimulationError(f"Exudyn solver failed near t = {self.t:.4g} s: {err}") from None
-        if ok is False:
-            raise SimulationError(f"Exudyn solver did not converge near t = {self.t:.4g} s")
+            with contextlib.redirect_stdout(log):  # Exudyn prints a failure banner; we raise our own message
+                mbs.SolveDynamic(self.ss, solverType=SOLVERS[self.solver], showHints=False)
+        except BaseException as err:
+            # Ctrl-C inside the C++ loop reaches Python as a SystemError caused by KeyboardInterrupt
+            if _caused_by(err, KeyboardInterrupt):
+                raise KeyboardInterrupt from None
+            if isinstance(err, (RuntimeError, SystemError)):
+                msg = str(err).strip().splitlines()[-1] if str(err).strip() else type(err).__name__
+                raise SimulationError(f"Exudyn solver failed between t = {self.t:.4g} s and {ti.endTime:.4g} s: "
+                                      f"{msg}") from None
+            raise
         cur, ini = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
         mbs.systemData.SetODE2Coordinates(mbs.systemData.GetODE2Coordinates(configuration=cur), configuration=ini)
         mbs.systemData.SetODE2Coordinates_t(mbs.systemData.GetODE2Coordinates_t(configuration=cur), configuration=ini)
