@@ -72,8 +72,15 @@ def solve_ivp_run(system, unbalance, settings, t_eval, x0, v0, method, rtol):
         return a @ s + b * force_history(unbalance, prof, t)[0]
 
     t0 = time.perf_counter()
-    sol = scipy.integrate.solve_ivp(rhs, (0, t_eval[-1]), np.concatenate([x0, v0]), method=method, t_eval=t_eval,
-                                    rtol=rtol, atol=rtol * 1e-6)
+    sol = scipy.integrate.solve_ivp(
+        rhs,
+        (0, t_eval[-1]),
+        np.concatenate([x0, v0]),
+        method=method,
+        t_eval=t_eval,
+        rtol=rtol,
+        atol=rtol * 1e-6,
+    )
     wall = time.perf_counter() - t0
     return wall, sol.y[:n], sol.y[n:], sol.nfev
 
@@ -126,9 +133,16 @@ def main(argv=None):
             wall, x, v, nfev = solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, method, rtol)
             err = envelope_error(h, mount_forces(mats, x, v, st.damping), f_ref)
             if err <= TARGET:
-                ws = [wall] + [solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, method, rtol)[0]
-                               for _ in range(args.repeat - 1)]
-                ivp[method] = {"rtol": rtol, "wall_s": statistics.median(ws), "envelope_err": err, "nfev": nfev}
+                ws = [wall] + [
+                    solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, method, rtol)[0]
+                    for _ in range(args.repeat - 1)
+                ]
+                ivp[method] = {
+                    "rtol": rtol,
+                    "wall_s": statistics.median(ws),
+                    "envelope_err": err,
+                    "nfev": nfev,
+                }
                 break
         else:
             ivp[method] = {"rtol": None, "wall_s": None, "envelope_err": err}
@@ -136,14 +150,28 @@ def main(argv=None):
     w = statistics.median(walls)
     wi = statistics.median(walls_int)
     wr = statistics.median(walls_rec)
-    best_ivp = min(v["wall_s"] for v in ivp.values() if v["wall_s"]) if any(v["wall_s"] for v in ivp.values()) else None
+    best_ivp = (
+        min(v["wall_s"] for v in ivp.values() if v["wall_s"])
+        if any(v["wall_s"] for v in ivp.values())
+        else None
+    )
     out = {
-        "case": name, "solver": st.solver, "step_s": st.step(), "steps": rep.steps, "samples": h.n_samples,
-        "exudyn_wall_s": w, "exudyn_wall_s_all": walls, "exudyn_integration_s": wi, "with_recording_wall_s": wr,
-        "recording_overhead": wr / w - 1, "rrd_MB": rrd_mb, "envelope_err": env_err,
+        "case": name,
+        "solver": st.solver,
+        "step_s": st.step(),
+        "steps": rep.steps,
+        "samples": h.n_samples,
+        "exudyn_wall_s": w,
+        "exudyn_wall_s_all": walls,
+        "exudyn_integration_s": wi,
+        "with_recording_wall_s": wr,
+        "recording_overhead": wr / w - 1,
+        "rrd_MB": rrd_mb,
+        "envelope_err": env_err,
         "history_rms_rel_err": rep.crosscheck.get("history_rms_rel_err"),
         "envelope_median_ratio": rep.crosscheck.get("envelope_median_ratio"),
-        "solve_ivp": ivp, "speedup_vs_best_solve_ivp": best_ivp / w if best_ivp else None,
+        "solve_ivp": ivp,
+        "speedup_vs_best_solve_ivp": best_ivp / w if best_ivp else None,
         "speedup_integration_vs_best_solve_ivp": best_ivp / wi if best_ivp else None,
         "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
@@ -152,15 +180,19 @@ def main(argv=None):
         return
     print(f"case {name}: {st.solver}, h = {st.step():.3g} s, {rep.steps} steps, {h.n_samples} samples")
     print(f"  Exudyn run (no recording)   median {w:.2f} s   runs {', '.join(f'{x:.2f}' for x in walls)}")
-    print(f"    of which Exudyn integration {wi:.2f} s (the rest: model build, eigen check, state-space "
-          f"reference, order tracking, Eq. 14)")
+    print(
+        f"    of which Exudyn integration {wi:.2f} s (the rest: model build, eigen check, state-space "
+        f"reference, order tracking, Eq. 14)"
+    )
     print(f"  Exudyn run + Rerun .rrd     median {wr:.2f} s   (+{100 * (wr / w - 1):.0f} %, {rrd_mb:.0f} MB)")
     print(f"  envelope error vs exact     {100 * env_err:.3f} %   (target ≤ {100 * TARGET:.1f} %)")
     for m, v in ivp.items():
         if v["wall_s"]:
-            print(f"  solve_ivp {m:7s} rtol {v['rtol']:.0e}: {v['wall_s']:.2f} s  (envelope error "
-                  f"{100 * v['envelope_err']:.3f} %, {v['nfev']} rhs calls) → whole Exudyn run {v['wall_s'] / w:.1f}× "
-                  f"faster, its integration {v['wall_s'] / wi:.1f}×")
+            print(
+                f"  solve_ivp {m:7s} rtol {v['rtol']:.0e}: {v['wall_s']:.2f} s  (envelope error "
+                f"{100 * v['envelope_err']:.3f} %, {v['nfev']} rhs calls) → whole Exudyn run {v['wall_s'] / w:.1f}× "
+                f"faster, its integration {v['wall_s'] / wi:.1f}×"
+            )
         else:
             print(f"  solve_ivp {m}: target not reached down to rtol 1e-8")
     print(f"  peak RSS {out['peak_rss_MB']:.0f} MB")

@@ -42,22 +42,33 @@ def _ns(t) -> np.ndarray:
 
 def blueprint(mount_names, response_names, display_scale: float, arrow_scale: float) -> rrb.Blueprint:
     mount_tabs = [
-        rrb.TimeSeriesView(origin=f"mounts/{m}", name=f"mount {m}: force [N], deflection [m]") for m in mount_names
+        rrb.TimeSeriesView(origin=f"mounts/{m}", name=f"mount {m}: force [N], deflection [m]")
+        for m in mount_names
     ]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
-                rrb.Spatial3DView(origin="world", name=f"engine on mounts (motion ×{display_scale:.3g}, "
-                                                       f"force arrows {arrow_scale:.2g} m/N)"),
+                rrb.Spatial3DView(
+                    origin="world",
+                    name=f"engine on mounts (motion ×{display_scale:.3g}, "
+                    f"force arrows {arrow_scale:.2g} m/N)",
+                ),
                 rrb.TextDocumentView(origin="summary", name="summary"),
                 row_shares=[3, 2],
             ),
             rrb.Vertical(
-                rrb.Tabs(*mount_tabs, rrb.TimeSeriesView(origin="engine", name="engine CG"),
-                         rrb.TimeSeriesView(origin="foundation", name="foundation modal coordinates"),
-                         rrb.TimeSeriesView(origin="input", name="speed and force")),
-                rrb.TimeSeriesView(origin="response", name="passenger compartment: displacement, acceleration"),
-                rrb.TimeSeriesView(origin="envelope", name="|F| per mount: run-up envelope and core (select rpm timeline)"),
+                rrb.Tabs(
+                    *mount_tabs,
+                    rrb.TimeSeriesView(origin="engine", name="engine CG"),
+                    rrb.TimeSeriesView(origin="foundation", name="foundation modal coordinates"),
+                    rrb.TimeSeriesView(origin="input", name="speed and force"),
+                ),
+                rrb.TimeSeriesView(
+                    origin="response", name="passenger compartment: displacement, acceleration"
+                ),
+                rrb.TimeSeriesView(
+                    origin="envelope", name="|F| per mount: run-up envelope and core (select rpm timeline)"
+                ),
             ),
             column_shares=[2, 3],
         ),
@@ -116,8 +127,16 @@ class RunRecorder:
         bp = blueprint(s.mount_names, s.response_points, scale, arrow)
         self.rec.save(self.path, default_blueprint=bp)
         self._bp_logged = True
-        self.rec.send_property("simmount", rr.AnyValues(scenario=self.name, rerun_sdk=SDK_VERSION, complete=False,
-                                                        display_scale=scale, arrow_scale_m_per_N=arrow))
+        self.rec.send_property(
+            "simmount",
+            rr.AnyValues(
+                scenario=self.name,
+                rerun_sdk=SDK_VERSION,
+                complete=False,
+                display_scale=scale,
+                arrow_scale_m_per_N=arrow,
+            ),
+        )
         self._static_geometry()
         self._static_series()
 
@@ -128,7 +147,7 @@ class RunRecorder:
 
     def _static_series(self) -> None:
         rec = self.rec
-        lines = lambda names: rr.SeriesLines(names=list(names), aggregation_policy="MinMax")  # noqa: E731
+        lines = lambda names: rr.SeriesLines(names=list(names), aggregation_policy="MinMax")
         rec.log("input/rpm", lines(["rpm"]), static=True)
         rec.log("input/force_z", lines(["F_z [N]"]), static=True)
         rec.log("engine/translation", lines([f"x_cg {a} [m]" for a in XYZ]), static=True)
@@ -147,25 +166,48 @@ class RunRecorder:
             rec.log(f"envelope/{p}/core_uz", lines([f"{p} |u_z| Eq. 14 [m]"]), static=True)
         n = self.system.foundation.n_modes
         if n:
-            rec.log("foundation/modal", lines([f"q{k + 1} {self.system.foundation.mode_name(k)}" for k in range(n)]),
-                    static=True)
+            rec.log(
+                "foundation/modal",
+                lines([f"q{k + 1} {self.system.foundation.mode_name(k)}" for k in range(n)]),
+                static=True,
+            )
         if hasattr(self, "_settings_md"):
-            rec.log("summary", rr.TextDocument(self._settings_md + "\n\n*running…*", media_type=rr.MediaType.MARKDOWN),
-                    static=True)
+            rec.log(
+                "summary",
+                rr.TextDocument(self._settings_md + "\n\n*running…*", media_type=rr.MediaType.MARKDOWN),
+                static=True,
+            )
 
     def _static_geometry(self) -> None:
         s = self.system
         e = s.engine
-        self.rec.log("world/engine/box", rr.Boxes3D(half_sizes=[_box_half_sizes(e.mass, e.inertia)],
-                                                    colors=[(120, 140, 200, 255)], fill_mode="MajorWireframe"),
-                     static=True)
-        self.rec.log("world/frame", rr.LineStrips3D.from_fields(radii=0.004, colors=[(90, 90, 90, 255)]), static=True)
-        self.rec.log("world/frame/points", rr.Points3D.from_fields(radii=0.01, labels=list(s.foundation.point_names)),
-                     static=True)
-        self.rec.log("world/mount_forces", rr.Arrows3D.from_fields(colors=[(220, 60, 60, 255)],
-                                                                  labels=list(s.mount_names)), static=True)
-        self.rec.log("world/engine/mount_points", rr.Points3D([m.offset for m in s.mounts], radii=0.015,
-                                                             labels=list(s.mount_names)), static=True)
+        self.rec.log(
+            "world/engine/box",
+            rr.Boxes3D(
+                half_sizes=[_box_half_sizes(e.mass, e.inertia)],
+                colors=[(120, 140, 200, 255)],
+                fill_mode="MajorWireframe",
+            ),
+            static=True,
+        )
+        self.rec.log(
+            "world/frame", rr.LineStrips3D.from_fields(radii=0.004, colors=[(90, 90, 90, 255)]), static=True
+        )
+        self.rec.log(
+            "world/frame/points",
+            rr.Points3D.from_fields(radii=0.01, labels=list(s.foundation.point_names)),
+            static=True,
+        )
+        self.rec.log(
+            "world/mount_forces",
+            rr.Arrows3D.from_fields(colors=[(220, 60, 60, 255)], labels=list(s.mount_names)),
+            static=True,
+        )
+        self.rec.log(
+            "world/engine/mount_points",
+            rr.Points3D([m.offset for m in s.mounts], radii=0.015, labels=list(s.mount_names)),
+            static=True,
+        )
 
     # -- data --------------------------------------------------------------
     def _indexes(self, t, rpm):
@@ -206,8 +248,14 @@ class RunRecorder:
             self._open(scale, arrow)
         rec = self.rec
         idx = self._indexes(h.time_s, h.rpm)
-        send = lambda path, y: rr.send_columns(path, indexes=idx, columns=rr.Scalars.columns(  # noqa: E731
-            scalars=np.ascontiguousarray(y)), recording=rec)
+        send = lambda path, y: rr.send_columns(
+            path,
+            indexes=idx,
+            columns=rr.Scalars.columns(
+                scalars=np.ascontiguousarray(y)
+            ),
+            recording=rec,
+        )
         send("input/rpm", h.rpm)
         send("input/force_z", h.force_z)
         send("engine/translation", h.engine[:3].T)
@@ -241,8 +289,12 @@ class RunRecorder:
         idx = self._indexes(h.time_s[pick], h.rpm[pick])
         trans = s.engine.cg + sc * h.engine[:3, pick].T
         quat = _rotvec_to_quat(sc * h.engine[3:, pick].T)
-        rr.send_columns("world/engine", indexes=idx, columns=rr.Transform3D.columns(translation=trans, quaternion=quat),
-                        recording=rec)
+        rr.send_columns(
+            "world/engine",
+            indexes=idx,
+            columns=rr.Transform3D.columns(translation=trans, quaternion=quat),
+            recording=rec,
+        )
         names = list(f.point_names)
         mpts = [names.index(m.foundation_point) for m in s.mounts]
         rpts = [names.index(p) for p in s.response_points]
@@ -257,17 +309,29 @@ class RunRecorder:
         all_strips = []
         for j in range(nf):
             all_strips.append(strips[j])
-            all_strips.extend(spokes[j * (per - 1):(j + 1) * (per - 1)])
-        rr.send_columns("world/frame", indexes=idx,
-                        columns=rr.LineStrips3D.columns(strips=all_strips).partition([per] * nf), recording=rec)
-        rr.send_columns("world/frame/points", indexes=idx,
-                        columns=rr.Points3D.columns(positions=pts.reshape(-1, 3)).partition([len(names)] * nf),
-                        recording=rec)
+            all_strips.extend(spokes[j * (per - 1) : (j + 1) * (per - 1)])
+        rr.send_columns(
+            "world/frame",
+            indexes=idx,
+            columns=rr.LineStrips3D.columns(strips=all_strips).partition([per] * nf),
+            recording=rec,
+        )
+        rr.send_columns(
+            "world/frame/points",
+            indexes=idx,
+            columns=rr.Points3D.columns(positions=pts.reshape(-1, 3)).partition([len(names)] * nf),
+            recording=rec,
+        )
         org = np.broadcast_to(s.engine.cg + np.array([m.offset for m in s.mounts]), (nf, len(s.mounts), 3))
         vec = self.arrow_scale * np.transpose(h.mount_force[:, :, pick], (2, 0, 1))
-        rr.send_columns("world/mount_forces", indexes=idx,
-                        columns=rr.Arrows3D.columns(origins=org.reshape(-1, 3), vectors=vec.reshape(-1, 3)).partition(
-                            [len(s.mounts)] * nf), recording=rec)
+        rr.send_columns(
+            "world/mount_forces",
+            indexes=idx,
+            columns=rr.Arrows3D.columns(origins=org.reshape(-1, 3), vectors=vec.reshape(-1, 3)).partition(
+                [len(s.mounts)] * nf
+            ),
+            recording=rec,
+        )
 
     def log_envelope(self, env: dict) -> None:
         """Run-up envelope (time and rpm) beside the core's |F|(rpm) (rpm only)."""
@@ -278,16 +342,32 @@ class RunRecorder:
         t_idx = self._indexes(env["time_s"], env["rpm"])
         f_idx = [rr.TimeColumn("rpm", sequence=np.round(env["frf_rpm"]).astype("int64"))]
         for i, m in enumerate(self.system.mount_names):
-            rr.send_columns(f"envelope/{m}/runup", indexes=t_idx,
-                            columns=rr.Scalars.columns(scalars=env["mount_envelope"][i]), recording=rec)
-            rr.send_columns(f"envelope/{m}/core", indexes=f_idx,
-                            columns=rr.Scalars.columns(scalars=env["frf_mount"][i]), recording=rec)
+            rr.send_columns(
+                f"envelope/{m}/runup",
+                indexes=t_idx,
+                columns=rr.Scalars.columns(scalars=env["mount_envelope"][i]),
+                recording=rec,
+            )
+            rr.send_columns(
+                f"envelope/{m}/core",
+                indexes=f_idx,
+                columns=rr.Scalars.columns(scalars=env["frf_mount"][i]),
+                recording=rec,
+            )
         if env.get("response_envelope") is not None:
             for j, p in enumerate(self.system.response_points):
-                rr.send_columns(f"envelope/{p}/runup_uz", indexes=t_idx,
-                                columns=rr.Scalars.columns(scalars=env["response_envelope"][j]), recording=rec)
-                rr.send_columns(f"envelope/{p}/core_uz", indexes=f_idx,
-                                columns=rr.Scalars.columns(scalars=env["frf_response"][j]), recording=rec)
+                rr.send_columns(
+                    f"envelope/{p}/runup_uz",
+                    indexes=t_idx,
+                    columns=rr.Scalars.columns(scalars=env["response_envelope"][j]),
+                    recording=rec,
+                )
+                rr.send_columns(
+                    f"envelope/{p}/core_uz",
+                    indexes=f_idx,
+                    columns=rr.Scalars.columns(scalars=env["frf_response"][j]),
+                    recording=rec,
+                )
 
     def finish(self, summary_md: str, complete: bool) -> None:
         """Write the summary, mark complete/incomplete and finalise the file (idempotent)."""
@@ -300,11 +380,23 @@ class RunRecorder:
             self._open(self.display_scale, self.arrow_scale)
         rec = self.rec
         rec.log("summary", rr.TextDocument(summary_md, media_type=rr.MediaType.MARKDOWN), static=True)
-        rec.log("events", rr.TextLog("run complete" if complete else "run INCOMPLETE",
-                                     level="INFO" if complete else "ERROR"), static=True)
-        rec.send_property("simmount", rr.AnyValues(scenario=self.name, rerun_sdk=SDK_VERSION, complete=complete,
-                                                   display_scale=self.display_scale,
-                                                   arrow_scale_m_per_N=self.arrow_scale))
+        rec.log(
+            "events",
+            rr.TextLog(
+                "run complete" if complete else "run INCOMPLETE", level="INFO" if complete else "ERROR"
+            ),
+            static=True,
+        )
+        rec.send_property(
+            "simmount",
+            rr.AnyValues(
+                scenario=self.name,
+                rerun_sdk=SDK_VERSION,
+                complete=complete,
+                display_scale=self.display_scale,
+                arrow_scale_m_per_N=self.arrow_scale,
+            ),
+        )
         rr.disconnect(recording=rec)
         self._finished = True
 

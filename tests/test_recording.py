@@ -11,12 +11,15 @@ import pytest
 pytest.importorskip("rerun")
 pytest.importorskip("exudyn")
 
-from simmount.errors import SimulationError  # noqa: E402
-from simmount.io.fields import Table  # noqa: E402
-from simmount.recording import SDK_VERSION, read_recording  # noqa: E402
-from simmount.timedomain import RunSettings, run, run_scenario  # noqa: E402
-from simmount.timedomain.runup import unique_log_path  # noqa: E402
-from test_timedomain_model import UNBALANCE, make_system  # noqa: E402
+from datetime import UTC
+
+from test_timedomain_model import UNBALANCE, make_system
+
+from simmount.errors import SimulationError
+from simmount.io.fields import Table
+from simmount.recording import SDK_VERSION, read_recording
+from simmount.timedomain import RunSettings, run, run_scenario
+from simmount.timedomain.runup import unique_log_path
 
 os.environ.setdefault("RERUN_STRICT", "1")
 
@@ -107,21 +110,28 @@ def test_ctrl_c_finalises_and_reraises(tmp_path):
 
 
 def test_unique_log_paths_never_overwrite(tmp_path):
-    from datetime import datetime, timezone
+    from datetime import datetime
 
-    now = datetime(2026, 1, 2, 3, 4, 5, tzinfo=timezone.utc)
+    now = datetime(2026, 1, 2, 3, 4, 5, tzinfo=UTC)
     a = unique_log_path("jeep", tmp_path, now)
     b = unique_log_path("jeep", tmp_path, now)
-    assert a != b and a.name == "run-jeep-20260102T030405Z.rrd" and b.name == "run-jeep-20260102T030405Z-1.rrd"
+    assert (
+        a != b and a.name == "run-jeep-20260102T030405Z.rrd" and b.name == "run-jeep-20260102T030405Z-1.rrd"
+    )
 
 
 def test_run_scenario_interface_and_json(tmp_path, monkeypatch):
     """The CLI's entry point on a Scenario-like object: [runup] table, overrides, JSON keys."""
     monkeypatch.chdir(tmp_path)
     system = make_system()
-    sc = SimpleNamespace(name="unit", path=tmp_path / "s.toml", system=system, unbalance=UNBALANCE,
-                         sections={"runup": Table({"duration_s": 5.0, "chunk_s": 0.25}, "s.toml", "runup")},
-                         mount_extras={})
+    sc = SimpleNamespace(
+        name="unit",
+        path=tmp_path / "s.toml",
+        system=system,
+        unbalance=UNBALANCE,
+        sections={"runup": Table({"duration_s": 5.0, "chunk_s": 0.25}, "s.toml", "runup")},
+        mount_extras={},
+    )
     seen = []
     rep = run_scenario(sc, rpm=(3000.0, 3600.0), duration_s=0.5, progress=lambda f, e: seen.append((f, e)))
     j = rep.to_json()

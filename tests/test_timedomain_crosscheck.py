@@ -3,15 +3,13 @@ and against the independent state-space integration (issue 4, tests 2 and 3)."""
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
+from test_timedomain_model import UNBALANCE, make_system
 
 from simmount.response import unbalance_response
 from simmount.timedomain import RunSettings, run
 from simmount.timedomain import crosscheck as xc
-from test_timedomain_model import UNBALANCE, make_system
 
 pytest.importorskip("exudyn")
 
@@ -135,8 +133,12 @@ def test_physical_and_modal_models_differ_as_the_core_does():
     rpm = float(f_n[(f_n > 25) & (f_n < 190)][0] * 60 / 2 * 1.002)
     out = {}
     for d in ("modal", "physical"):
-        r = run(system, UNBALANCE, RunSettings(profile="constant", speed_rpm=rpm, duration_s=0.4, damping=d),
-                record=False)
+        r = run(
+            system,
+            UNBALANCE,
+            RunSettings(profile="constant", speed_rpm=rpm, duration_s=0.4, damping=d),
+            record=False,
+        )
         out[d] = r.crosscheck["steady_max_rel_err"]
         assert out[d] < 5e-3
     a = unbalance_response(system, UNBALANCE, [rpm], "modal").mount_force_magnitude()

@@ -12,8 +12,26 @@ from simmount.modes import coupled_modes
 
 # Table 1's 16 listed uncoupled frequencies [Hz]; modes 17–23 are not printed, so
 # they are spread evenly between mode 16 (47.67 Hz) and mode 24 (194.40 Hz).
-TABLE1_HZ = np.array([1.72, 2.39, 3.39, 5.01, 8.49, 10.18, 10.28, 13.97, 14.42, 14.79, 25.34, 34.88, 34.88,
-                      37.89, 42.38, 47.67])
+TABLE1_HZ = np.array(
+    [
+        1.72,
+        2.39,
+        3.39,
+        5.01,
+        8.49,
+        10.18,
+        10.28,
+        13.97,
+        14.42,
+        14.79,
+        25.34,
+        34.88,
+        34.88,
+        37.89,
+        42.38,
+        47.67,
+    ]
+)
 PAPER_LIKE_HZ = np.concatenate([TABLE1_HZ, np.linspace(47.67, 194.40, 9)[1:]])
 
 UNBALANCE = Unbalance(reciprocating_mass=0.55, crank_radius=0.044, rod_length=0.150, moment_arm=0.05)
@@ -21,11 +39,16 @@ UNBALANCE = Unbalance(reciprocating_mass=0.55, crank_radius=0.044, rod_length=0.
 
 def mounts(damping=(40.0, 40.0, 190.0)):
     """Three inclined mounts at Table 3's initial positions (layout as in the default scenario)."""
-    spec = [("mount1", (-0.607, 0.0, -0.259), (0, 1, 0), 10.0), ("mount2", (0.080, 0.2096, -0.155), (1, 0, 0), 35.0),
-            ("mount3", (0.080, -0.2325, -0.155), (-1, 0, 0), 35.0)]
+    spec = [
+        ("mount1", (-0.607, 0.0, -0.259), (0, 1, 0), 10.0),
+        ("mount2", (0.080, 0.2096, -0.155), (1, 0, 0), 35.0),
+        ("mount3", (0.080, -0.2325, -0.155), (-1, 0, 0), 35.0),
+    ]
     k = np.array([5.0e4, 5.0e4, 2.4e5])
-    return tuple(Mount(n, np.array(r, float), axis_angle_rotation(a, np.radians(d)), k, np.array(damping, float), n)
-                 for n, r, a, d in spec)
+    return tuple(
+        Mount(n, np.array(r, float), axis_angle_rotation(a, np.radians(d)), k, np.array(damping, float), n)
+        for n, r, a, d in spec
+    )
 
 
 def make_system(freq_hz=PAPER_LIKE_HZ, seed=1, zeta=0.003, shape_scale=1.0) -> MountSystem:
@@ -38,8 +61,15 @@ def make_system(freq_hz=PAPER_LIKE_HZ, seed=1, zeta=0.003, shape_scale=1.0) -> M
     rng = np.random.default_rng(seed)
     mm = rng.uniform(20.0, 400.0, n)
     phi = shape_scale * rng.normal(0.0, 0.1, (len(names), 3, n))
-    f = Foundation(np.asarray(freq_hz, float), mm, np.full(n, zeta), tuple(names), pts, phi,
-                   tuple(f"synthetic {k + 1}" for k in range(n)))
+    f = Foundation(
+        np.asarray(freq_hz, float),
+        mm,
+        np.full(n, zeta),
+        tuple(names),
+        pts,
+        phi,
+        tuple(f"synthetic {k + 1}" for k in range(n)),
+    )
     eng = Engine(225.0, inertia_tensor(8.51, 24.18, 19.09, 0.54, 5.39, 0.27), cg)
     return MountSystem(eng, ms, f, ("passenger_centre",), zeta)
 

@@ -7,12 +7,12 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from test_timedomain_model import UNBALANCE, make_system
 
 from simmount.errors import InputError, SimulationError
 from simmount.io.fields import Table
 from simmount.timedomain import RunSettings, run
 from simmount.timedomain.nonlinear import AxisStop, MountNonlinearity, parse_nonlinear
-from test_timedomain_model import UNBALANCE, make_system
 
 STOP = AxisStop(gap_pos_m=1e-4, gap_neg_m=2e-4, stop_stiffness_N_m=1e6, smoothing_m=2e-5)
 
@@ -32,7 +32,7 @@ def test_law_is_c1():
     """Force and slope continuous at the onset and the end of the smoothing (w = 2e-5)."""
     for x in (1e-4, 1.2e-4, -2e-4, -2.2e-4):
         e = 1e-10
-        f = lambda d: float(STOP.extra_force(d))  # noqa: E731
+        f = lambda d: float(STOP.extra_force(d))
         assert f(x + e) == pytest.approx(f(x - e), abs=1e-3)
         s1 = (f(x + 2 * e) - f(x + e)) / e
         s0 = (f(x - e) - f(x - 2 * e)) / e
@@ -42,31 +42,50 @@ def test_law_is_c1():
 def test_symbolic_law_equals_numpy_law():
     """The symbolic springForceUserFunction Exudyn runs = the numpy reference, to round-off."""
     exu = pytest.importorskip("exudyn")
-    import exudyn.itemInterface as eii
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
     from simmount.timedomain.nonlinear import symbolic_spring_force
 
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    uf = CreateSymbolicUserFunction(mbs, symbolic_spring_force(STOP, exu.symbolic), "springForceUserFunction",
-                                    itemTypeName="ObjectConnectorSpringDamper")
+    uf = CreateSymbolicUserFunction(
+        mbs,
+        symbolic_spring_force(STOP, exu.symbolic),
+        "springForceUserFunction",
+        itemTypeName="ObjectConnectorSpringDamper",
+    )
     for d in (-5e-4, -2.1e-4, -1e-4, 0.0, 1.05e-4, 1.3e-4, 7e-4):
         got = uf.Evaluate(mbs, 0.0, 0, d, 0.01, 2e5, 50.0, 0.0)
         assert got == pytest.approx(float(STOP.force(d, 0.01, 2e5, 50.0)), rel=1e-12, abs=1e-12)
 
 
 def test_parse_nonlinear():
-    t = Table({"r": {"gap_pos_m": 1e-3, "stop_stiffness_N_m": 4e6, "limit_pos_m": 5e-3}}, "s.toml", "mounts[0].nonlinear")
+    t = Table(
+        {"r": {"gap_pos_m": 1e-3, "stop_stiffness_N_m": 4e6, "limit_pos_m": 5e-3}},
+        "s.toml",
+        "mounts[0].nonlinear",
+    )
     nl = parse_nonlinear(t)
     assert nl.axes[0] is None and nl.axes[1] is None
     r = nl.axes[2]
-    assert (r.gap_neg_m, r.limit_neg_m, r.smoothing_m) == (1e-3, 5e-3, 0.0)  # defaults: symmetric, no smoothing
-    assert math.isinf(parse_nonlinear(Table({"p": {"gap_pos_m": 1e-3, "stop_stiffness_N_m": 1.0}}, "s", "n")).axes[0]
-                      .limit_pos_m)
+    assert (r.gap_neg_m, r.limit_neg_m, r.smoothing_m) == (
+        1e-3,
+        5e-3,
+        0.0,
+    )  # defaults: symmetric, no smoothing
+    assert math.isinf(
+        parse_nonlinear(Table({"p": {"gap_pos_m": 1e-3, "stop_stiffness_N_m": 1.0}}, "s", "n"))
+        .axes[0]
+        .limit_pos_m
+    )
     with pytest.raises(InputError) as e:
-        parse_nonlinear(Table({"r": {"gap_pos_m": 1e-3, "stop_stiffness_N_m": 4e6, "limit_pos_m": 5e-4}}, "s.toml",
-                              "mounts[0].nonlinear"))
+        parse_nonlinear(
+            Table(
+                {"r": {"gap_pos_m": 1e-3, "stop_stiffness_N_m": 4e6, "limit_pos_m": 5e-4}},
+                "s.toml",
+                "mounts[0].nonlinear",
+            )
+        )
     assert e.value.field == "mounts[0].nonlinear.r.limit_pos_m"
     with pytest.raises(InputError) as e:
         parse_nonlinear(Table({"z": {}}, "s.toml", "mounts[0].nonlinear"))
@@ -93,8 +112,13 @@ def test_stop_raises_peak_force_and_reports_departure(linear_run):
     system, st, lin, d = linear_run
     dr = d[1, 2]
     stop = AxisStop(0.5 * dr, 0.5 * dr, 20 * system.mounts[1].stiffness[2], 0.05 * dr)
-    r = run(system, UNBALANCE, replace(st, crosscheck=True), nonlinear={"mount2": MountNonlinearity((None, None, stop))},
-            record=False)
+    r = run(
+        system,
+        UNBALANCE,
+        replace(st, crosscheck=True),
+        nonlinear={"mount2": MountNonlinearity((None, None, stop))},
+        record=False,
+    )
     dep = r.nonlinear["peak_departure"]["mount2"]
     assert abs(dep) > 0.02, dep
     # along the run, Exudyn's axial force is the law at the recorded deflection

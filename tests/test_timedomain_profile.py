@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.integrate
+from test_timedomain_model import UNBALANCE
 
 from simmount.errors import InputError
 from simmount.excitation import second_order_force
 from simmount.io.fields import Table
 from simmount.timedomain.settings import RunSettings, parse_runup
 from simmount.timedomain.speed_profile import SpeedProfile, force_history
-from test_timedomain_model import UNBALANCE
 
 
 def test_linear_phase_is_closed_form():
@@ -41,7 +41,9 @@ def test_force_history_and_derivative():
     t = np.linspace(0.01, 3.9, 400)
     f, ft = force_history(UNBALANCE, p, t)
     s, _ = p.ramp(t)
-    np.testing.assert_allclose(f, s * second_order_force(UNBALANCE, p.omega(t)) * np.cos(2 * p.phase(t)), rtol=1e-12)
+    np.testing.assert_allclose(
+        f, s * second_order_force(UNBALANCE, p.omega(t)) * np.cos(2 * p.phase(t)), rtol=1e-12
+    )
     h = 1e-6
     fd = (force_history(UNBALANCE, p, t + h)[0] - force_history(UNBALANCE, p, t - h)[0]) / (2 * h)
     np.testing.assert_allclose(ft, fd, rtol=1e-5, atol=1e-4 * np.abs(f).max())
@@ -67,21 +69,40 @@ def _table(d):
 
 def test_parse_runup_defaults_and_overrides():
     st = parse_runup(_table({}))
-    assert (st.profile, st.start_rpm, st.stop_rpm, st.duration_s, st.solver) == ("linear", 600.0, 6000.0, 20.0, "auto")
-    st = parse_runup(_table({"profile": "table", "table_time_s": [0, 2, 5], "table_rpm": [900, 2500, 2500],
-                             "solver": "rk44", "step_s": 2e-4, "damping": "physical"}))
+    assert (st.profile, st.start_rpm, st.stop_rpm, st.duration_s, st.solver) == (
+        "linear",
+        600.0,
+        6000.0,
+        20.0,
+        "auto",
+    )
+    st = parse_runup(
+        _table(
+            {
+                "profile": "table",
+                "table_time_s": [0, 2, 5],
+                "table_rpm": [900, 2500, 2500],
+                "solver": "rk44",
+                "step_s": 2e-4,
+                "damping": "physical",
+            }
+        )
+    )
     assert st.speed_profile().duration_s == 5.0
     assert st.step() == 2e-4
     assert st.with_rpm(2000, 2000).profile == "constant"
 
 
-@pytest.mark.parametrize("data, field", [
-    ({"stepsize": 1e-4}, "runup.stepsize"),
-    ({"solver": "euler"}, "runup.solver"),
-    ({"step_s": -1.0}, "runup.step_s"),
-    ({"profile": "table", "table_time_s": [1, 2], "table_rpm": [900, 1000]}, "runup.table_time_s"),
-    ({"profile": "table", "table_time_s": [0, 2], "table_rpm": [900]}, "runup.table_rpm"),
-])
+@pytest.mark.parametrize(
+    "data, field",
+    [
+        ({"stepsize": 1e-4}, "runup.stepsize"),
+        ({"solver": "euler"}, "runup.solver"),
+        ({"step_s": -1.0}, "runup.step_s"),
+        ({"profile": "table", "table_time_s": [1, 2], "table_rpm": [900, 1000]}, "runup.table_time_s"),
+        ({"profile": "table", "table_time_s": [0, 2], "table_rpm": [900]}, "runup.table_rpm"),
+    ],
+)
 def test_parse_runup_errors_name_the_field(data, field):
     with pytest.raises(InputError) as e:
         parse_runup(_table(data))
@@ -110,4 +131,6 @@ def test_auto_solver_choice():
     assert st.resolved([5.0, 150.0]).solver == "rk67"
     assert st.resolved([5.0, 150.0]).step() == pytest.approx(1 / 2000)
     assert st.resolved([5.0, 400.0]).step() == pytest.approx(1 / 4000)  # the mode sets the step
-    assert 20.0 / RunSettings(mode_max_hz=233.3).step() == pytest.approx(46660)  # whole steps: ceil(20·10·233.3)
+    assert 20.0 / RunSettings(mode_max_hz=233.3).step() == pytest.approx(
+        46660
+    )  # whole steps: ceil(20·10·233.3)

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
+from test_timedomain_model import UNBALANCE, make_system
 
-from simmount.response import unbalance_response
 from simmount.assembly import assemble
+from simmount.response import unbalance_response
 from simmount.timedomain.speed_profile import SpeedProfile
 from simmount.timedomain.statespace import _gamma, damping_matrix, initial_state, reference_response
-from test_timedomain_model import UNBALANCE, make_system
 
 
 def test_gamma_equals_augmented_matrix_exponential():
@@ -60,8 +60,8 @@ def test_rest_start_undamped_matches_closed_form():
     p = SpeedProfile.constant(1800.0, 0.3)
     t = np.arange(601) * 5e-4
     r = reference_response(system0, UNBALANCE, p, "modal", t, mats=mats)
-    from simmount.modes import undamped_modes
     from simmount.excitation import engine_load_shape, second_order_force
+    from simmount.modes import undamped_modes
     from simmount.response import engine_load
 
     wn, u = undamped_modes(mats.m, mats.k)

@@ -61,7 +61,7 @@ def order_track(time_s, phase, rpm, y, periods_per_window: int = 1) -> OrderTrac
     starts, last = starts[:-1], starts[-1]
     cs, sn = np.cos(th[:last]), np.sin(th[:last])
     yy = np.asarray(y)[..., :last]
-    red = lambda a: np.add.reduceat(a, starts, axis=-1)  # noqa: E731
+    red = lambda a: np.add.reduceat(a, starts, axis=-1)
     n = red(np.ones_like(cs))
     scc, sss, scs, sc, ss = red(cs * cs), red(sn * sn), red(cs * sn), red(cs), red(sn)
     g = np.stack([np.stack([scc, scs, sc], -1), np.stack([scs, sss, ss], -1), np.stack([sc, ss, n], -1)], -2)
@@ -71,7 +71,9 @@ def order_track(time_s, phase, rpm, y, periods_per_window: int = 1) -> OrderTrac
     return OrderTrack(red(t[:last]) / n, red(np.asarray(rpm)[:last]) / n, amp)
 
 
-def resonance_mask(freq_exc_hz, modes_hz, sweep_rate_hz_s: float, zeta: float, start_hz: float | None = None) -> np.ndarray:
+def resonance_mask(
+    freq_exc_hz, modes_hz, sweep_rate_hz_s: float, zeta: float, start_hz: float | None = None
+) -> np.ndarray:
     """True where the excitation is away from every coupled mode.
 
     A window at excitation frequency f is near mode f_n when

@@ -35,11 +35,10 @@ import contextlib
 import io
 from dataclasses import dataclass, field
 
-import numpy as np
-import scipy.linalg
-
 import exudyn as exu
 import exudyn.itemInterface as eii
+import numpy as np
+import scipy.linalg
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.utilities import RigidBodyInertia
 
@@ -183,12 +182,15 @@ def build_model(
     e = system.engine
     inertia = RigidBodyInertia(mass=e.mass, inertiaTensor=e.inertia, com=[0, 0, 0], inertiaTensorAtCOM=True)
     nonlinear = nonlinear or {}
-    has_uf = any(nl.axes[a] is not None for m in system.mounts if (nl := nonlinear.get(m.name)) for a in range(3))
+    has_uf = any(
+        nl.axes[a] is not None for m in system.mounts if (nl := nonlinear.get(m.name)) for a in range(3)
+    )
     node_type = ENGINE_NODE_USER_FUNCTIONS if has_uf else ENGINE_NODE_LINEAR
     n_eng = mbs.AddNode(getattr(eii, node_type)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
     o_eng = mbs.AddObject(
-        eii.ObjectRigidBody(mass=e.mass, inertia=inertia.GetInertia6D(), centerOfMass=[0, 0, 0],
-                            nodeNumber=n_eng)
+        eii.ObjectRigidBody(
+            mass=e.mass, inertia=inertia.GetInertia6D(), centerOfMass=[0, 0, 0], nodeNumber=n_eng
+        )
     )
     n_exu = 6
 
@@ -201,9 +203,16 @@ def build_model(
             nodes.append(mbs.AddNode(eii.NodePoint(referenceCoordinates=list(e.cg + m.offset))))
         n_gen = n - 3 * nm
         if n_gen > 0:
-            nodes.append(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=n_gen, referenceCoordinates=[0.0] * n_gen,
-                                                         initialCoordinates=[0.0] * n_gen,
-                                                         initialCoordinates_t=[0.0] * n_gen)))
+            nodes.append(
+                mbs.AddNode(
+                    eii.NodeGenericODE2(
+                        numberOfODE2Coordinates=n_gen,
+                        referenceCoordinates=[0.0] * n_gen,
+                        initialCoordinates=[0.0] * n_gen,
+                        initialCoordinates_t=[0.0] * n_gen,
+                    )
+                )
+            )
         n_exu += n
     else:
         tf = np.zeros((0, 0))
@@ -247,8 +256,11 @@ def build_model(
             node_list = nodes
             sel = np.arange(6, n_exu)
         ix = np.ix_(sel, sel)
-        kwargs = dict(nodeNumbers=node_list, massMatrix=exu.MatrixContainer(big_m[ix]),
-                      stiffnessMatrix=exu.MatrixContainer(big_k[ix]))
+        kwargs = dict(
+            nodeNumbers=node_list,
+            massMatrix=exu.MatrixContainer(big_m[ix]),
+            stiffnessMatrix=exu.MatrixContainer(big_k[ix]),
+        )
         if dz is not None:
             kwargs["dampingMatrix"] = exu.MatrixContainer(dz[ix])
         mbs.AddObject(eii.ObjectGenericODE2(**kwargs))
@@ -260,13 +272,19 @@ def build_model(
         if n > 0:
             m_found = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nodes[i]))
         else:
-            m_found = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_ground, localPosition=list(e.cg + m.offset)))
+            m_found = mbs.AddMarker(
+                eii.MarkerBodyPosition(bodyNumber=o_ground, localPosition=list(e.cg + m.offset))
+            )
         row = []
         for a in range(3):
             axis = m.rotation[:, a]
-            m_eng = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=list(m.offset + L * axis)))
+            m_eng = mbs.AddMarker(
+                eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=list(m.offset + L * axis))
+            )
             d = float(m.damping[a]) if damping == "physical" else 0.0
-            kw = dict(markerNumbers=[m_found, m_eng], referenceLength=L, stiffness=float(m.stiffness[a]), damping=d)
+            kw = dict(
+                markerNumbers=[m_found, m_eng], referenceLength=L, stiffness=float(m.stiffness[a]), damping=d
+            )
             oc = mbs.AddObject(eii.ObjectConnectorSpringDamper(**kw))
             nl = nonlinear.get(m.name)
             if nl is not None and nl.axes[a] is not None:
@@ -281,7 +299,9 @@ def build_model(
         connectors.append(row)
 
     # forcing (Eqs. 12–13) ----------------------------------------------------
-    m_load = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=[-unbalance.moment_arm, 0.0, 0.0]))
+    m_load = mbs.AddMarker(
+        eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=[-unbalance.moment_arm, 0.0, 0.0])
+    )
     fz = _force_function(unbalance, profile)
 
     def load_uf(mbs, t, loadVector):
@@ -295,41 +315,96 @@ def build_model(
     # sensors ---------------------------------------------------------------
     OVT = exu.OutputVariableType
     sens = {
-        "eng_disp": mbs.AddSensor(eii.SensorNode(nodeNumber=n_eng, outputVariableType=OVT.Displacement,
-                                                 storeInternal=True, writeToFile=False)),
-        "eng_rot": mbs.AddSensor(eii.SensorNode(nodeNumber=n_eng, outputVariableType=OVT.Rotation,
-                                                storeInternal=True, writeToFile=False)),
-        "force": [[mbs.AddSensor(eii.SensorObject(objectNumber=oc, outputVariableType=OVT.Force, storeInternal=True,
-                                                  writeToFile=False)) for oc in row] for row in connectors],
-        "dist": [[mbs.AddSensor(eii.SensorObject(objectNumber=oc, outputVariableType=OVT.Distance, storeInternal=True,
-                                                 writeToFile=False)) for oc in row] for row in connectors],
+        "eng_disp": mbs.AddSensor(
+            eii.SensorNode(
+                nodeNumber=n_eng, outputVariableType=OVT.Displacement, storeInternal=True, writeToFile=False
+            )
+        ),
+        "eng_rot": mbs.AddSensor(
+            eii.SensorNode(
+                nodeNumber=n_eng, outputVariableType=OVT.Rotation, storeInternal=True, writeToFile=False
+            )
+        ),
+        "force": [
+            [
+                mbs.AddSensor(
+                    eii.SensorObject(
+                        objectNumber=oc, outputVariableType=OVT.Force, storeInternal=True, writeToFile=False
+                    )
+                )
+                for oc in row
+            ]
+            for row in connectors
+        ],
+        "dist": [
+            [
+                mbs.AddSensor(
+                    eii.SensorObject(
+                        objectNumber=oc,
+                        outputVariableType=OVT.Distance,
+                        storeInternal=True,
+                        writeToFile=False,
+                    )
+                )
+                for oc in row
+            ]
+            for row in connectors
+        ],
         "found": [],
         "found_acc": [],
         "found_vel": [],
     }
     if accelerations == "equation":
         # the engine node's ODE2 velocity coordinates, on which the modal damping matrix acts
-        sens["eng_coords_t"] = mbs.AddSensor(eii.SensorNode(nodeNumber=n_eng, outputVariableType=OVT.Coordinates_t,
-                                                            storeInternal=True, writeToFile=False))
+        sens["eng_coords_t"] = mbs.AddSensor(
+            eii.SensorNode(
+                nodeNumber=n_eng, outputVariableType=OVT.Coordinates_t, storeInternal=True, writeToFile=False
+            )
+        )
     elif accelerations != "exudyn":
         raise ValueError(f"accelerations must be 'equation' or 'exudyn', got {accelerations!r}")
     for k, nd in enumerate(nodes):
         is_gen = n_gen > 0 and k == len(nodes) - 1
-        sens["found"].append(mbs.AddSensor(eii.SensorNode(
-            nodeNumber=nd, outputVariableType=OVT.Coordinates if is_gen else OVT.Displacement,
-            storeInternal=True, writeToFile=False)))
+        sens["found"].append(
+            mbs.AddSensor(
+                eii.SensorNode(
+                    nodeNumber=nd,
+                    outputVariableType=OVT.Coordinates if is_gen else OVT.Displacement,
+                    storeInternal=True,
+                    writeToFile=False,
+                )
+            )
+        )
         if accelerations == "exudyn":
-            sens["found_acc"].append(mbs.AddSensor(eii.SensorNode(
-                nodeNumber=nd, outputVariableType=OVT.Coordinates_tt if is_gen else OVT.Acceleration,
-                storeInternal=True, writeToFile=False)))
+            sens["found_acc"].append(
+                mbs.AddSensor(
+                    eii.SensorNode(
+                        nodeNumber=nd,
+                        outputVariableType=OVT.Coordinates_tt if is_gen else OVT.Acceleration,
+                        storeInternal=True,
+                        writeToFile=False,
+                    )
+                )
+            )
         else:
-            sens["found_vel"].append(mbs.AddSensor(eii.SensorNode(
-                nodeNumber=nd, outputVariableType=OVT.Coordinates_t if is_gen else OVT.Velocity,
-                storeInternal=True, writeToFile=False)))
+            sens["found_vel"].append(
+                mbs.AddSensor(
+                    eii.SensorNode(
+                        nodeNumber=nd,
+                        outputVariableType=OVT.Coordinates_t if is_gen else OVT.Velocity,
+                        storeInternal=True,
+                        writeToFile=False,
+                    )
+                )
+            )
     mbs.Assemble()
     fd = None
     if n > 0:
-        fd = {"m_inv": np.linalg.inv(big_m[6:, 6:]), "k": big_k[6:, 6:], "d": None if dz is None else dz[6:, :]}
+        fd = {
+            "m_inv": np.linalg.inv(big_m[6:, 6:]),
+            "k": big_k[6:, 6:],
+            "d": None if dz is None else dz[6:, :],
+        }
     return ExudynModel(mbs, sc, system, damping, g, tf, connectors, sens, keep, accelerations, fd)
 
 
@@ -401,12 +476,17 @@ class ChunkSolver:
                 raise KeyboardInterrupt from None
             if isinstance(err, (RuntimeError, SystemError)):
                 msg = str(err).strip().splitlines()[-1] if str(err).strip() else type(err).__name__
-                raise SimulationError(f"Exudyn solver failed between t = {self.t:.4g} s and {ti.endTime:.4g} s: "
-                                      f"{msg}") from None
+                raise SimulationError(
+                    f"Exudyn solver failed between t = {self.t:.4g} s and {ti.endTime:.4g} s: {msg}"
+                ) from None
             raise
         cur, ini = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
-        mbs.systemData.SetODE2Coordinates(mbs.systemData.GetODE2Coordinates(configuration=cur), configuration=ini)
-        mbs.systemData.SetODE2Coordinates_t(mbs.systemData.GetODE2Coordinates_t(configuration=cur), configuration=ini)
+        mbs.systemData.SetODE2Coordinates(
+            mbs.systemData.GetODE2Coordinates(configuration=cur), configuration=ini
+        )
+        mbs.systemData.SetODE2Coordinates_t(
+            mbs.systemData.GetODE2Coordinates_t(configuration=cur), configuration=ini
+        )
         self.t = ti.endTime
         self.steps += nsteps
 
@@ -420,7 +500,7 @@ class ChunkSolver:
         f_ext[: 3 * nm] = out["force_vec"].sum(axis=1).reshape(3 * nm, -1)  # force on each interface node
         # einsum, not BLAS: a threaded OpenBLAS gemm here spins its worker threads,
         # which then steal the (shared, 2-core) CPU from the next Exudyn chunk
-        mv = lambda a, b: np.einsum("ij,js->is", a, b)  # noqa: E731
+        mv = lambda a, b: np.einsum("ij,js->is", a, b)
         rhs = f_ext - mv(fr["k"], zf)
         if fr["d"] is not None:  # rows (n, 6 + n): engine columns are zero in the physical model
             z_t = np.vstack([get(self.model.sensors["eng_coords_t"])[:, 1:7].T, zf_t])
@@ -439,12 +519,14 @@ class ChunkSolver:
         mbs = self.model.mbs
         s = self.model.sensors
         k = 0 if first else 1
-        get = lambda i: mbs.GetSensorStoredData(i)[k:]  # noqa: E731
+        get = lambda i: mbs.GetSensorStoredData(i)[k:]
         d = get(s["eng_disp"])
         out = {"time_s": d[:, 0].copy()}
         out["engine"] = np.vstack([d[:, 1:4].T, get(s["eng_rot"])[:, 1:4].T])
         out["force_vec"] = np.array([[get(i)[:, 1:4].T for i in row] for row in s["force"]])
-        out["deflection_local"] = np.array([[get(i)[:, 1] - SPRING_LENGTH_M for i in row] for row in s["dist"]])
+        out["deflection_local"] = np.array(
+            [[get(i)[:, 1] - SPRING_LENGTH_M for i in row] for row in s["dist"]]
+        )
         if s["found"]:
             out["z_f"] = np.vstack([get(i)[:, 1:].T for i in s["found"]])
             if self.model.accelerations == "exudyn":

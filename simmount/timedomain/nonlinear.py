@@ -56,8 +56,9 @@ class AxisStop:
     def extra_force(self, delta) -> np.ndarray:
         """k_s [ρ(δ − g₊) − ρ(−δ − g₋)] [N] (numpy reference of the symbolic law)."""
         d = np.asarray(delta, float)
-        return self.stop_stiffness_N_m * (_ramp(d - self.gap_pos_m, self.smoothing_m)
-                                          - _ramp(-d - self.gap_neg_m, self.smoothing_m))
+        return self.stop_stiffness_N_m * (
+            _ramp(d - self.gap_pos_m, self.smoothing_m) - _ramp(-d - self.gap_neg_m, self.smoothing_m)
+        )
 
     def force(self, delta, delta_t, k: float, c: float) -> np.ndarray:
         """Total axis force f(δ, δ̇) [N]."""
@@ -104,7 +105,9 @@ def parse_nonlinear(table: Table) -> MountNonlinearity:
         if ln <= gn:
             raise t.error("limit_neg_m", f"is {ln:g} ≤ gap_neg_m = {gn:g}", "a travel limit beyond the gap")
         t.done()
-        axes.append(AxisStop(gp, gn, ks, w, lp if lp < _NO_LIMIT else math.inf, ln if ln < _NO_LIMIT else math.inf))
+        axes.append(
+            AxisStop(gp, gn, ks, w, lp if lp < _NO_LIMIT else math.inf, ln if ln < _NO_LIMIT else math.inf)
+        )
     table.done()
     return MountNonlinearity(tuple(axes))
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -65,7 +65,7 @@ class TimeHistory:
     modal: np.ndarray
 
     @staticmethod
-    def concat(parts) -> "TimeHistory":
+    def concat(parts) -> TimeHistory:
         names = TimeHistory.__dataclass_fields__.keys()
         return TimeHistory(**{k: np.concatenate([getattr(p, k) for p in parts], axis=-1) for k in names})
 
@@ -98,8 +98,9 @@ def _history_from_chunk(system: MountSystem, model, profile: SpeedProfile, unbal
         q = np.zeros((0, t.size))
         rd = ra = np.zeros((len(system.response_points), 3, t.size))
     fz, _ = force_history(unbalance, profile, t)
-    return TimeHistory(t, profile.rpm(t), profile.phase(t), fz, raw["engine"], f_glob, f_loc, d_glob, d_loc,
-                       rd, ra, q)
+    return TimeHistory(
+        t, profile.rpm(t), profile.phase(t), fz, raw["engine"], f_glob, f_loc, d_glob, d_loc, rd, ra, q
+    )
 
 
 @dataclass(frozen=True)
@@ -139,8 +140,13 @@ class RunReport:
             "simulated_s": self.simulated_s,
             "steps": self.steps,
             "samples": self.samples,
-            "solver": {"name": s.solver, "step_s": s.step(), "damping": s.damping, "start": s.start,
-                       "profile": s.profile},
+            "solver": {
+                "name": s.solver,
+                "step_s": s.step(),
+                "damping": s.damping,
+                "start": s.start,
+                "profile": s.profile,
+            },
             "peak_mount_force_N": self.peak_mount_force_N,
             "peak_response_disp_m": self.peak_response_disp_m,
             "crosscheck": self.crosscheck,
@@ -169,12 +175,18 @@ class RunReport:
             if "eig_max_rel_err" in cc:
                 lines.append(f"  eigenfrequencies vs core: max rel. error {cc['eig_max_rel_err']:.1e}")
             if "envelope_median_ratio" in cc:
-                lines.append(f"  envelope / |FRF| median {cc['envelope_median_ratio']:.4f} "
-                             f"({cc.get('envelope_windows', 0)} periods away from resonances)")
+                lines.append(
+                    f"  envelope / |FRF| median {cc['envelope_median_ratio']:.4f} "
+                    f"({cc.get('envelope_windows', 0)} periods away from resonances)"
+                )
             if "history_rms_rel_err" in cc:
-                lines.append(f"  history vs state-space reference: RMS rel. error {cc['history_rms_rel_err']:.2e}")
+                lines.append(
+                    f"  history vs state-space reference: RMS rel. error {cc['history_rms_rel_err']:.2e}"
+                )
             if "steady_max_rel_err" in cc:
-                lines.append(f"  steady-state amplitudes vs Eq. (14): max rel. error {cc['steady_max_rel_err']:.2e}")
+                lines.append(
+                    f"  steady-state amplitudes vs Eq. (14): max rel. error {cc['steady_max_rel_err']:.2e}"
+                )
         for k, v in self.nonlinear.get("peak_departure", {}).items():
             lines.append(f"  nonlinear mount {k}: peak |F| {100 * v:+.1f} % vs linear")
         if self.rrd is not None:
@@ -185,7 +197,7 @@ class RunReport:
 
 def unique_log_path(scenario_name: str, logs_dir: Path = Path("logs"), now: datetime | None = None) -> Path:
     """``logs/run-<scenario>-<UTC timestamp>[-n].rrd``, never an existing file."""
-    now = now or datetime.now(timezone.utc)
+    now = now or datetime.now(UTC)
     stem = f"run-{_safe(scenario_name)}-{now.strftime('%Y%m%dT%H%M%SZ')}"
     logs_dir.mkdir(parents=True, exist_ok=True)
     k = 0
@@ -202,7 +214,9 @@ def _safe(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "scenario"
 
 
-def run_scenario(scenario, rpm=None, duration_s=None, out=None, progress=None, record: bool = True) -> RunReport:
+def run_scenario(
+    scenario, rpm=None, duration_s=None, out=None, progress=None, record: bool = True
+) -> RunReport:
     """Run the scenario's run-up (the CLI's ``simmount run``).
 
     Parameters
@@ -226,14 +240,34 @@ def run_scenario(scenario, rpm=None, duration_s=None, out=None, progress=None, r
         settings = settings.with_duration(duration_s)
     nonlinear = {}
     if settings.nonlinear:
-        nonlinear = parse_mount_extras(getattr(scenario, "mount_extras", {}) or {}, scenario.system.mount_names)
-    return run(scenario.system, scenario.unbalance, settings, nonlinear=nonlinear, name=scenario.name,
-               out=out, progress=progress, record=record, source=getattr(scenario, "path", None))
+        nonlinear = parse_mount_extras(
+            getattr(scenario, "mount_extras", {}) or {}, scenario.system.mount_names
+        )
+    return run(
+        scenario.system,
+        scenario.unbalance,
+        settings,
+        nonlinear=nonlinear,
+        name=scenario.name,
+        out=out,
+        progress=progress,
+        record=record,
+        source=getattr(scenario, "path", None),
+    )
 
 
-def run(system: MountSystem, unbalance: Unbalance, settings: RunSettings, nonlinear: dict | None = None,
-        name: str = "run", out=None, progress=None, record: bool = True, source=None,
-        keep_history: bool = True) -> RunReport:
+def run(
+    system: MountSystem,
+    unbalance: Unbalance,
+    settings: RunSettings,
+    nonlinear: dict | None = None,
+    name: str = "run",
+    out=None,
+    progress=None,
+    record: bool = True,
+    source=None,
+    keep_history: bool = True,
+) -> RunReport:
     """Simulate, record and cross-check one run (see `run_scenario`)."""
     from . import exudyn_model as ex  # the only exudyn import, kept out of `import simmount`
 
@@ -317,21 +351,37 @@ def run(system: MountSystem, unbalance: Unbalance, settings: RunSettings, nonlin
         um = np.sqrt(np.sum(hist.response_disp**2, axis=1))
         peaks_u = {p: float(um[j].max()) for j, p in enumerate(system.response_points)}
         if complete and settings.crosscheck:
-            cc.update(_crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats, bool(nonlinear)))
+            cc.update(
+                _crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats, bool(nonlinear))
+            )
         if complete and nonlinear:
-            nl_report = _nonlinear_departure(system, unbalance, settings, profile, hist, x0, v0, mats, nonlinear)
+            nl_report = _nonlinear_departure(
+                system, unbalance, settings, profile, hist, x0, v0, mats, nonlinear
+            )
         if recorder is not None and complete:
             tr = time.perf_counter()
             recorder.log_envelope(_envelopes(system, unbalance, settings, profile, hist))
             rec_wall += time.perf_counter() - tr
 
     report = RunReport(
-        scenario=name, rrd=rrd, complete=complete, error=error, wall_s=0.0, solve_wall_s=solve_wall,
+        scenario=name,
+        rrd=rrd,
+        complete=complete,
+        error=error,
+        wall_s=0.0,
+        solve_wall_s=solve_wall,
         integration_wall_s=int_wall,
-        record_wall_s=rec_wall, simulated_s=float(hist.time_s[-1]) if hist is not None else 0.0,
-        steps=solver.steps, samples=hist.n_samples if hist is not None else 0, settings=settings,
-        peak_mount_force_N=peaks, peak_response_disp_m=peaks_u, crosscheck=cc, nonlinear=nl_report,
-        versions=versions, history=hist if keep_history else None,
+        record_wall_s=rec_wall,
+        simulated_s=float(hist.time_s[-1]) if hist is not None else 0.0,
+        steps=solver.steps,
+        samples=hist.n_samples if hist is not None else 0,
+        settings=settings,
+        peak_mount_force_N=peaks,
+        peak_response_disp_m=peaks_u,
+        crosscheck=cc,
+        nonlinear=nl_report,
+        versions=versions,
+        history=hist if keep_history else None,
     )
     if recorder is not None:
         tr = time.perf_counter()
@@ -372,9 +422,11 @@ def _fault(part: TimeHistory, limits, system) -> str | None:
         over = (d > stop.limit_pos_m) | (-d > stop.limit_neg_m)
         if np.any(over):
             j = int(np.flatnonzero(over)[0])
-            return (f"mount {system.mounts[i].name} driven past its stop along {'pqr'[a]}: deflection "
-                    f"{1e3 * d[j]:.2f} mm at t = {part.time_s[j]:.4g} s ({part.rpm[j]:.0f} rpm), limits "
-                    f"+{1e3 * stop.limit_pos_m:.2f} / −{1e3 * stop.limit_neg_m:.2f} mm")
+            return (
+                f"mount {system.mounts[i].name} driven past its stop along {'pqr'[a]}: deflection "
+                f"{1e3 * d[j]:.2f} mm at t = {part.time_s[j]:.4g} s ({part.rpm[j]:.0f} rpm), limits "
+                f"+{1e3 * stop.limit_pos_m:.2f} / −{1e3 * stop.limit_neg_m:.2f} mm"
+            )
     return None
 
 
@@ -398,8 +450,9 @@ def _crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats,
     ratio = env / core.mount_force_magnitude()
     f_exc = 2 * tr.rpm / 60
     rate = float(np.max(np.abs(np.diff(profile.speed_rpm) / np.diff(profile.time_s)))) * 2 / 60
-    mask = xc.resonance_mask(f_exc, modes.freq_hz, rate, system.modal_damping_ratio,
-                             start_hz=2 * profile.speed_rpm[0] / 60)
+    mask = xc.resonance_mask(
+        f_exc, modes.freq_hz, rate, system.modal_damping_ratio, start_hz=2 * profile.speed_rpm[0] / 60
+    )
     if settings.start == "ramp":
         mask &= tr.time_s > 3 * settings.ramp_s
     cc["envelope_mask"] = "away from resonances"
@@ -409,27 +462,41 @@ def _crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats,
         cc["envelope_mask"] = "all periods (none away from resonances)"
     if np.any(mask):
         cc["envelope_median_ratio"] = float(np.median(ratio[:, mask]))
-        cc["envelope_median_ratio_per_mount"] = {m: float(np.median(ratio[i, mask]))
-                                                 for i, m in enumerate(system.mount_names)}
+        cc["envelope_median_ratio_per_mount"] = {
+            m: float(np.median(ratio[i, mask])) for i, m in enumerate(system.mount_names)
+        }
         cc["envelope_windows"] = int(mask.sum())
     if profile.is_constant and settings.start == "harmonic":
         # steady state: complex amplitude of every component vs Eq. (14)
-        full = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.mount_force,
-                              periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1))
+        full = xc.order_track(
+            hist.time_s,
+            hist.phase,
+            hist.rpm,
+            hist.mount_force,
+            periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1),
+        )
         ref = core.mount_force[..., :1]
         amp = full.amplitude[..., :1]
         err = np.abs(amp - ref).max(axis=(1, 2)) / np.sqrt(np.sum(np.abs(ref) ** 2, axis=(1, 2)))
         cc["steady_max_rel_err"] = float(err.max())
         if system.response_points:
-            fr = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.response_disp,
-                                periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1))
+            fr = xc.order_track(
+                hist.time_s,
+                hist.phase,
+                hist.rpm,
+                hist.response_disp,
+                periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1),
+            )
             r_ref = core.response_disp[..., :1]
             r_err = np.abs(fr.amplitude[..., :1] - r_ref).max(axis=(1, 2)) / np.sqrt(
-                np.sum(np.abs(r_ref) ** 2, axis=(1, 2)))
+                np.sum(np.abs(r_ref) ** 2, axis=(1, 2))
+            )
             cc["steady_response_max_rel_err"] = float(r_err.max())
     if not is_nonlinear:
         f_ref, _ = _reference(system, unbalance, settings, profile, hist, x0, v0, mats)
-        e = xc.rms_rel_error(hist.mount_force.reshape(len(system.mounts), -1), f_ref.reshape(len(system.mounts), -1))
+        e = xc.rms_rel_error(
+            hist.mount_force.reshape(len(system.mounts), -1), f_ref.reshape(len(system.mounts), -1)
+        )
         cc["history_rms_rel_err"] = float(e.max())
         cc["history_rms_rel_err_per_mount"] = {m: float(e[i]) for i, m in enumerate(system.mount_names)}
     return cc
@@ -441,8 +508,12 @@ def _nonlinear_departure(system, unbalance, settings, profile, hist, x0, v0, mat
     nl = hist.mount_force_magnitude().max(axis=1)
     dep = {m: float(nl[i] / lin[i] - 1) for i, m in enumerate(system.mount_names)}
     d_max = {m: float(np.abs(hist.mount_deflection_local[i]).max()) for i, m in enumerate(system.mount_names)}
-    return {"mounts": sorted(nonlinear), "peak_departure": dep, "peak_linear_N": dict(zip(system.mount_names,
-            map(float, lin))), "max_deflection_m": d_max}
+    return {
+        "mounts": sorted(nonlinear),
+        "peak_departure": dep,
+        "peak_linear_N": dict(zip(system.mount_names, map(float, lin))),
+        "max_deflection_m": d_max,
+    }
 
 
 def _envelopes(system, unbalance, settings, profile, hist) -> dict:
@@ -452,19 +523,26 @@ def _envelopes(system, unbalance, settings, profile, hist) -> dict:
     rpm = np.linspace(lo, hi, settings.frf_points) if hi > lo else np.array([lo])
     core = unbalance_response(system, unbalance, rpm, settings.damping)
     rt = xc.order_track(hist.time_s, hist.phase, hist.rpm, hist.response_disp)
-    return {"time_s": tr.time_s, "rpm": tr.rpm, "mount_envelope": env,
-            "response_envelope": np.abs(rt.amplitude[:, 2]) if system.response_points else None,
-            "frf_rpm": rpm, "frf_mount": core.mount_force_magnitude(),
-            "frf_response": core.response_vertical() if system.response_points else None}
+    return {
+        "time_s": tr.time_s,
+        "rpm": tr.rpm,
+        "mount_envelope": env,
+        "response_envelope": np.abs(rt.amplitude[:, 2]) if system.response_points else None,
+        "frf_rpm": rpm,
+        "frf_mount": core.mount_force_magnitude(),
+        "frf_response": core.response_vertical() if system.response_points else None,
+    }
 
 
 def settings_markdown(name: str, s: RunSettings, exudyn_version: str) -> str:
     p = s.speed_profile()
-    return (f"# Run-up: {name}\n\n| setting | value |\n|---|---|\n"
-            f"| profile | {s.profile}: {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm in {p.duration_s:g} s |\n"
-            f"| start | {s.start}{f' (ramp {s.ramp_s:g} s)' if s.start == 'ramp' else ''} |\n"
-            f"| damping | {s.damping} |\n| solver | Exudyn {exudyn_version} {s.solver}, h = {s.step():.4g} s |\n"
-            f"| output | every {s.output_every()} step(s) |\n")
+    return (
+        f"# Run-up: {name}\n\n| setting | value |\n|---|---|\n"
+        f"| profile | {s.profile}: {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm in {p.duration_s:g} s |\n"
+        f"| start | {s.start}{f' (ramp {s.ramp_s:g} s)' if s.start == 'ramp' else ''} |\n"
+        f"| damping | {s.damping} |\n| solver | Exudyn {exudyn_version} {s.solver}, h = {s.step():.4g} s |\n"
+        f"| output | every {s.output_every()} step(s) |\n"
+    )
 
 
 def summary_markdown(r: RunReport) -> str:
@@ -480,6 +558,8 @@ def summary_markdown(r: RunReport) -> str:
     if r.nonlinear:
         lines.append("\n## Nonlinear mounts vs linear\n\n| mount | peak departure |\n|---|---|")
         lines += [f"| {k} | {100 * v:+.2f} % |" for k, v in r.nonlinear["peak_departure"].items()]
-    lines.append(f"\nsimulated {r.simulated_s:.3g} s, {r.steps} steps; versions: "
-                 + ", ".join(f"{k} {v}" for k, v in r.versions.items()))
+    lines.append(
+        f"\nsimulated {r.simulated_s:.3g} s, {r.steps} steps; versions: "
+        + ", ".join(f"{k} {v}" for k, v in r.versions.items())
+    )
     return "\n".join(lines)

@@ -107,7 +107,7 @@ class RunSettings:
             return SpeedProfile.constant(self.speed_rpm, self.duration_s, ramp)
         return SpeedProfile.table(self.table_time_s, self.table_rpm, ramp)
 
-    def resolved(self, modes_hz) -> "RunSettings":
+    def resolved(self, modes_hz) -> RunSettings:
         """Settings with ``solver="auto"`` replaced by a concrete scheme.
 
         RK44's relative frequency error is ≈ (ωh)⁴/120; at the default 10 steps per
@@ -124,13 +124,13 @@ class RunSettings:
         hot = np.any((f >= 0.5 * f_hi) & (f <= 1.05 * f_hi))
         return replace(out, solver="rk67" if hot else "rk44")
 
-    def with_rpm(self, start_rpm: float, stop_rpm: float) -> "RunSettings":
+    def with_rpm(self, start_rpm: float, stop_rpm: float) -> RunSettings:
         """Override as from ``--rpm START:STOP`` (equal values: constant speed)."""
         if start_rpm == stop_rpm:
             return replace(self, profile="constant", speed_rpm=float(start_rpm))
         return replace(self, profile="linear", start_rpm=float(start_rpm), stop_rpm=float(stop_rpm))
 
-    def with_duration(self, duration_s: float) -> "RunSettings":
+    def with_duration(self, duration_s: float) -> RunSettings:
         return replace(self, duration_s=float(duration_s))
 
     @property
@@ -162,22 +162,40 @@ class RunSettings:
         if self.solver in EXPLICIT_STABILITY:
             bound = STABILITY_MARGIN * EXPLICIT_STABILITY[self.solver] / w
             if h > bound:
-                raise InputError(file or self.source, field, f"time step {h:.3g} s is too large for the highest "
-                                 f"coupled mode ({f_max_mode_hz:.1f} Hz): {self.solver} needs h ≤ {bound:.3g} s",
-                                 f"a step ≤ {bound:.3g} s")
+                raise InputError(
+                    file or self.source,
+                    field,
+                    f"time step {h:.3g} s is too large for the highest "
+                    f"coupled mode ({f_max_mode_hz:.1f} Hz): {self.solver} needs h ≤ {bound:.3g} s",
+                    f"a step ≤ {bound:.3g} s",
+                )
         else:
             bound = 1.0 / (MIN_STEPS_PER_MODE_PERIOD * f_max_mode_hz)
             if h > bound:
-                raise InputError(file or self.source, field, f"time step {h:.3g} s leaves fewer than "
-                                 f"{MIN_STEPS_PER_MODE_PERIOD} steps per period of the highest coupled mode "
-                                 f"({f_max_mode_hz:.1f} Hz)", f"a step ≤ {bound:.3g} s")
+                raise InputError(
+                    file or self.source,
+                    field,
+                    f"time step {h:.3g} s leaves fewer than "
+                    f"{MIN_STEPS_PER_MODE_PERIOD} steps per period of the highest coupled mode "
+                    f"({f_max_mode_hz:.1f} Hz)",
+                    f"a step ≤ {bound:.3g} s",
+                )
         f_exc = self.speed_profile().max_excitation_hz()
         if h * f_exc > 0.25:
-            raise InputError(file or self.source, field, f"time step {h:.3g} s gives fewer than 4 steps per period "
-                             f"of the highest excitation ({f_exc:.1f} Hz)", f"a step ≤ {0.25 / f_exc:.3g} s")
+            raise InputError(
+                file or self.source,
+                field,
+                f"time step {h:.3g} s gives fewer than 4 steps per period "
+                f"of the highest excitation ({f_exc:.1f} Hz)",
+                f"a step ≤ {0.25 / f_exc:.3g} s",
+            )
         if self.output_every() * h * f_exc > 0.25:
-            raise InputError(file or self.source, "runup.output_rate_hz", "fewer than 4 samples per excitation "
-                             f"period ({f_exc:.1f} Hz)", f"≥ {4 * f_exc:.0f} Hz")
+            raise InputError(
+                file or self.source,
+                "runup.output_rate_hz",
+                f"fewer than 4 samples per excitation period ({f_exc:.1f} Hz)",
+                f"≥ {4 * f_exc:.0f} Hz",
+            )
 
 
 def parse_runup(table: Table | None) -> RunSettings:
@@ -213,6 +231,26 @@ def parse_runup(table: Table | None) -> RunSettings:
     scale = t.float("display_scale", positive=True) if t.has("display_scale") else None
     frf_points = t.int("frf_points", d.frf_points, lo=2, hi=100000)
     t.done()
-    return RunSettings(profile, start_rpm, stop_rpm, speed_rpm, tt, tr, duration_s, start, ramp_s, solver, step_s,
-                       spp, out_rate, damping, chunk_s, nonlinear, crosscheck, fps, scale, frf_points,
-                       source=str(t.file))
+    return RunSettings(
+        profile,
+        start_rpm,
+        stop_rpm,
+        speed_rpm,
+        tt,
+        tr,
+        duration_s,
+        start,
+        ramp_s,
+        solver,
+        step_s,
+        spp,
+        out_rate,
+        damping,
+        chunk_s,
+        nonlinear,
+        crosscheck,
+        fps,
+        scale,
+        frf_points,
+        source=str(t.file),
+    )

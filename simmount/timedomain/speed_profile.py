@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..excitation import Unbalance, crank_speed, second_order_force
+from ..excitation import Unbalance, second_order_force
 
 RPM_TO_RAD_S = 2 * np.pi / 60.0
 
@@ -54,16 +54,16 @@ class SpeedProfile:
 
     # constructors -------------------------------------------------------
     @staticmethod
-    def linear(start_rpm: float, stop_rpm: float, duration_s: float, ramp_s: float = 0.0) -> "SpeedProfile":
+    def linear(start_rpm: float, stop_rpm: float, duration_s: float, ramp_s: float = 0.0) -> SpeedProfile:
         """Linear run-up (or run-down) from ``start_rpm`` to ``stop_rpm`` in ``duration_s``."""
         return SpeedProfile(np.array([0.0, duration_s]), np.array([start_rpm, stop_rpm], float), ramp_s)
 
     @staticmethod
-    def constant(speed_rpm: float, duration_s: float, ramp_s: float = 0.0) -> "SpeedProfile":
+    def constant(speed_rpm: float, duration_s: float, ramp_s: float = 0.0) -> SpeedProfile:
         return SpeedProfile(np.array([0.0, duration_s]), np.array([speed_rpm, speed_rpm], float), ramp_s)
 
     @staticmethod
-    def table(time_s, speed_rpm, ramp_s: float = 0.0) -> "SpeedProfile":
+    def table(time_s, speed_rpm, ramp_s: float = 0.0) -> SpeedProfile:
         """rpm(t) table, linear between rows."""
         return SpeedProfile(np.asarray(time_s, float), np.asarray(speed_rpm, float), ramp_s)
 
@@ -160,9 +160,4 @@ def force_history(u: Unbalance, profile: SpeedProfile, t):
     return f, f_t
 
 
-def harmonic_phasor_time(profile: SpeedProfile, t):
-    """Complex factor e^{2iφ(t)} relating a phasor of Eq. (14) to the run's signal."""
-    return np.exp(2j * profile.phase(t))
-
-
-__all__ = ["SpeedProfile", "force_history", "harmonic_phasor_time", "crank_speed"]
+__all__ = ["RPM_TO_RAD_S", "SpeedProfile", "force_history"]

@@ -45,8 +45,14 @@ def damping_matrix(system: MountSystem, mats: SystemMatrices, damping: str) -> n
     raise ValueError(f"damping must be 'modal' or 'physical', got {damping!r}")
 
 
-def initial_state(system: MountSystem, unbalance: Unbalance, profile: SpeedProfile, start: str, damping: str,
-                  mats: SystemMatrices | None = None):
+def initial_state(
+    system: MountSystem,
+    unbalance: Unbalance,
+    profile: SpeedProfile,
+    start: str,
+    damping: str,
+    mats: SystemMatrices | None = None,
+):
     """DOF displacement and velocity at t = 0, shape (N,) each.
 
     "harmonic": the steady-state solution of Eq. (14)'s system at the initial speed,
@@ -115,9 +121,17 @@ def _gamma(lam: np.ndarray, h: float) -> np.ndarray:
     return out
 
 
-def reference_response(system: MountSystem, unbalance: Unbalance, profile: SpeedProfile, damping: str,
-                       time_s: np.ndarray, x0=None, v0=None, substeps: int = 2,
-                       mats: SystemMatrices | None = None) -> ReferenceResult:
+def reference_response(
+    system: MountSystem,
+    unbalance: Unbalance,
+    profile: SpeedProfile,
+    damping: str,
+    time_s: np.ndarray,
+    x0=None,
+    v0=None,
+    substeps: int = 2,
+    mats: SystemMatrices | None = None,
+) -> ReferenceResult:
     """Integrate Eq. (11) under Eqs. (12)–(13) on the uniform grid ``time_s``.
 
     Parameters
