@@ -142,4 +142,4 @@ def test_run_scenario_interface_and_json(tmp_path, monkeypatch):
     assert j["simulated_s"] == pytest.approx(0.5)
     assert j["rrd"].startswith("logs/run-unit-") and (tmp_path / j["rrd"]).stat().st_size > 0
     assert seen and seen[-1][0] == pytest.approx(1.0)
-    assert "rerun " + j["rrd"] in rep.summary_text()
+    assert "peak |F| mount mount1" in rep.summary_text()  # the CLI adds where the .rrd is and how to open it

@@ -137,7 +137,7 @@ class RunReport:
             "solve_wall_s": round(self.solve_wall_s, 4),
             "integration_wall_s": round(self.integration_wall_s, 4),
             "record_wall_s": round(self.record_wall_s, 4),
-            "simulated_s": self.simulated_s,
+            "simulated_s": round(self.simulated_s, 9),
             "steps": self.steps,
             "samples": self.samples,
             "solver": {
@@ -189,9 +189,8 @@ class RunReport:
                 )
         for k, v in self.nonlinear.get("peak_departure", {}).items():
             lines.append(f"  nonlinear mount {k}: peak |F| {100 * v:+.1f} % vs linear")
-        if self.rrd is not None:
-            lines.append(f"  recording: {self.rrd}")
-            lines.append(f"  open with: rerun {self.rrd}")
+        if self.rrd is not None and not self.complete:
+            lines.append(f"  recording (incomplete): {self.rrd}")
         return "\n".join(lines)
 
 
