@@ -107,15 +107,19 @@ def main(argv=None):
         system, unbalance, name = sc.system, sc.unbalance, sc.name
         settings = parse_runup(sc.sections.get("runup"))
 
+    t0 = time.perf_counter()
+    import simmount.recording  # noqa: F401  (the rerun import, timed once here, not in the runs)
+
+    import_rerun_s = time.perf_counter() - t0
+    # interleaved, so that the machine's changing load hits both alike
     walls, walls_rec, walls_int = [], [], []
     rep = None
-    for _ in range(args.repeat):
-        r = run(system, unbalance, settings, record=False)
-        walls.append(r.wall_s)
-        walls_int.append(r.integration_wall_s)
-        rep = r
     with tempfile.TemporaryDirectory() as d:
         for k in range(args.repeat):
+            r = run(system, unbalance, settings, record=False)
+            walls.append(r.wall_s)
+            walls_int.append(r.integration_wall_s)
+            rep = r
             rr_ = run(system, unbalance, settings, out=Path(d) / f"b{k}.rrd")
             walls_rec.append(rr_.wall_s)
         rrd_mb = (Path(d) / "b0.rrd").stat().st_size / 1e6
@@ -184,7 +188,10 @@ def main(argv=None):
         f"    of which Exudyn integration {wi:.2f} s (the rest: model build, eigen check, state-space "
         f"reference, order tracking, Eq. 14)"
     )
-    print(f"  Exudyn run + Rerun .rrd     median {wr:.2f} s   (+{100 * (wr / w - 1):.0f} %, {rrd_mb:.0f} MB)")
+    print(
+        f"  Exudyn run + Rerun .rrd     median {wr:.2f} s   (+{100 * (wr / w - 1):.0f} %, {rrd_mb:.0f} MB; "
+        f"importing rerun once: {import_rerun_s:.2f} s)"
+    )
     print(f"  envelope error vs exact     {100 * env_err:.3f} %   (target ≤ {100 * TARGET:.1f} %)")
     for m, v in ivp.items():
         if v["wall_s"]:

@@ -6,7 +6,7 @@ One ``.rrd`` per run with an embedded default blueprint. Layout (entity paths):
 * ``input/rpm``, ``input/force_z`` — speed [rpm] and F_z of Eq. (12) [N];
 * ``engine/translation`` [m], ``engine/rotation`` [rad] — x_cg, θ_cg;
 * ``mounts/<m>/force_global``, ``mounts/<m>/force_local`` (p, q, r) [N],
-  ``mounts/<m>/deflection_local``, ``mounts/<m>/deflection_global`` [m];
+  ``mounts/<m>/deflection_local`` (p, q, r) [m];
 * ``response/<p>/displacement`` [m], ``response/<p>/acceleration`` [m/s²];
 * ``foundation/modal`` — modal coordinates q_c;
 * ``envelope/<m>/runup`` (time and rpm) and ``envelope/<m>/core`` (rpm only) —
@@ -156,7 +156,6 @@ class RunRecorder:
             rec.log(f"mounts/{m}/force_global", lines([f"F{a} [N]" for a in XYZ]), static=True)
             rec.log(f"mounts/{m}/force_local", lines([f"F{a} [N]" for a in PQR]), static=True)
             rec.log(f"mounts/{m}/deflection_local", lines([f"δ{a} [m]" for a in PQR]), static=True)
-            rec.log(f"mounts/{m}/deflection_global", lines([f"δ{a} [m]" for a in XYZ]), static=True)
             rec.log(f"envelope/{m}/runup", lines([f"{m} run-up envelope [N]"]), static=True)
             rec.log(f"envelope/{m}/core", lines([f"{m} |F| Eq. 14 [N]"]), static=True)
         for p in self.system.response_points:
@@ -251,9 +250,7 @@ class RunRecorder:
         send = lambda path, y: rr.send_columns(
             path,
             indexes=idx,
-            columns=rr.Scalars.columns(
-                scalars=np.ascontiguousarray(y)
-            ),
+            columns=rr.Scalars.columns(scalars=np.ascontiguousarray(y)),
             recording=rec,
         )
         send("input/rpm", h.rpm)
@@ -264,7 +261,6 @@ class RunRecorder:
             send(f"mounts/{m}/force_global", h.mount_force[i].T)
             send(f"mounts/{m}/force_local", h.mount_force_local[i].T)
             send(f"mounts/{m}/deflection_local", h.mount_deflection_local[i].T)
-            send(f"mounts/{m}/deflection_global", h.mount_deflection[i].T)
         for j, p in enumerate(s.response_points):
             send(f"response/{p}/displacement", h.response_disp[j].T)
             send(f"response/{p}/acceleration", h.response_acc[j].T)

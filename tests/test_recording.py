@@ -22,6 +22,9 @@ from simmount.timedomain import RunSettings, run, run_scenario
 from simmount.timedomain.runup import unique_log_path
 
 os.environ.setdefault("RERUN_STRICT", "1")
+import rerun as rr  # noqa: E402
+
+rr.set_strict_mode(True)  # bad logging calls raise instead of warning
 
 SHORT = RunSettings(profile="linear", start_rpm=2000, stop_rpm=4000, duration_s=0.6, chunk_s=0.25)
 

@@ -144,3 +144,35 @@ def test_physical_and_modal_models_differ_as_the_core_does():
     a = unbalance_response(system, UNBALANCE, [rpm], "modal").mount_force_magnitude()
     b = unbalance_response(system, UNBALANCE, [rpm], "physical").mount_force_magnitude()
     assert np.max(np.abs(a / b - 1)) > 0.02
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {
+            "profile": "table",
+            "table_time_s": np.array([0.0, 0.4, 0.8, 1.2]),
+            "table_rpm": np.array([1500.0, 4000.0, 4000.0, 2500.0]),
+            "start": "ramp",
+            "ramp_s": 0.2,
+        },
+        {
+            "profile": "linear",
+            "start_rpm": 2000.0,
+            "stop_rpm": 3000.0,
+            "duration_s": 0.6,
+            "start": "rest",
+            "solver": "generalized_alpha",
+            "step_s": 2.5e-5,
+        },
+    ],
+    ids=["table-ramp-rk", "rest-generalized-alpha"],
+)
+def test_other_profiles_starts_and_solvers_match_state_space(kw):
+    """rpm(t) table with a ramp-in start (RK, auto) and a run from rest with the implicit
+    generalized-α scheme: the history agrees with the state-space reference within
+    0.5 % RMS (the issue's tolerance). For generalized-α at h = 2.5e-5 the period
+    error 0.25 %·(f/100 Hz)²·(h/1e-4)² (notes) is ≤ 0.06 % up to 200 Hz."""
+    system = make_system()
+    r = run(system, UNBALANCE, RunSettings(**kw), record=False)
+    assert r.crosscheck["history_rms_rel_err"] < 5e-3
