@@ -116,7 +116,7 @@ class RunRecorder:
         self.rec = rr.RecordingStream("simmount", recording_id=str(uuid.uuid4()))
         self.display_scale = display_scale
         self.arrow_scale = None
-        self._last_frame_t = -np.inf
+        self._last_frame_k = -1
         self._monotonic = True
         self._finished = False
         self._bp_logged = False
@@ -272,14 +272,13 @@ class RunRecorder:
         s = self.system
         f = s.foundation
         dt = 1.0 / fps
-        pick = []
-        for k, t in enumerate(h.time_s):
-            if t >= self._last_frame_t + dt - 1e-12:
-                pick.append(k)
-                self._last_frame_t = t
-        if not pick:
+        # first sample of each new frame interval after the last logged frame
+        k = np.floor(h.time_s / dt + 1e-9).astype(np.int64)
+        new = np.flatnonzero(np.diff(k, prepend=self._last_frame_k) > 0)
+        if not new.size:
             return
-        pick = np.array(pick)
+        self._last_frame_k = int(k[new[-1]])
+        pick = new
         sc = self.display_scale
         rec = self.rec
         idx = self._indexes(h.time_s[pick], h.rpm[pick])
@@ -298,20 +297,18 @@ class RunRecorder:
         pts = np.broadcast_to(f.points, (nf,) + f.points.shape).copy()  # (F, p, 3)
         if f.n_modes:
             pts += sc * np.einsum("pik,kf->fpi", f.phi, h.modal[:, pick])
-        ring = mpts + mpts[:1]
-        strips = [pts[j, ring] for j in range(nf)]
-        spokes = [np.stack([pts[j, r], pts[j, m]]) for j in range(nf) for r in rpts for m in mpts]
-        per = 1 + len(rpts) * len(mpts)
-        all_strips = []
-        for j in range(nf):
-            all_strips.append(strips[j])
-            all_strips.extend(spokes[j * (per - 1) : (j + 1) * (per - 1)])
-        rr.send_columns(
-            "world/frame",
-            indexes=idx,
-            columns=rr.LineStrips3D.columns(strips=all_strips).partition([per] * nf),
-            recording=rec,
-        )
+        # the frame as 2-point segments: the mount-point ring and spokes to each response point
+        seg = [(mpts[k], mpts[(k + 1) % len(mpts)]) for k in range(len(mpts))] if len(mpts) > 1 else []
+        seg += [(r, m) for r in rpts for m in mpts]
+        if seg:
+            ij = np.array(seg)
+            strips = pts[:, ij, :]  # (F, n_seg, 2, 3)
+            rr.send_columns(
+                "world/frame",
+                indexes=idx,
+                columns=rr.LineStrips3D.columns(strips=strips.reshape(-1, 2, 3)).partition([len(seg)] * nf),
+                recording=rec,
+            )
         rr.send_columns(
             "world/frame/points",
             indexes=idx,

@@ -332,9 +332,8 @@ def run(
         complete = True
     except SimulationError as err:
         error = str(err)
-    except KeyboardInterrupt:
-        error = "interrupted (Ctrl-C)"
-        hist = TimeHistory.concat(parts) if parts else None
+    except BaseException as err:  # Ctrl-C, or anything unexpected: keep the file valid, then re-raise
+        error = "interrupted (Ctrl-C)" if isinstance(err, KeyboardInterrupt) else f"aborted: {err!r}"
         if recorder is not None:
             recorder.finish(f"# {name}\n\n**INCOMPLETE: {error}** at t = {solver.t:.3f} s\n", complete=False)
         raise
