@@ -66,7 +66,6 @@ def runup_sparse(request):
     return system, run(system, UNBALANCE, RunSettings(damping=request.param), record=False)
 
 
-@pytest.mark.slow
 def test_runup_envelope_median_matches_frf(runup_sparse):
     """Cross-validation 3a: the 2nd-order envelope over each period divided by the
     core's |F| at the period's mean speed has a median within 2 % of 1 away from
@@ -80,7 +79,6 @@ def test_runup_envelope_median_matches_frf(runup_sparse):
         assert abs(v - 1) < 0.02, m
 
 
-@pytest.mark.slow
 def test_runup_history_matches_state_space(runup):
     """Cross-validation 3b: Exudyn's mount-force history vs the exact-discretisation
     state-space integration of the same linear equations, within 0.5 % RMS (the
@@ -90,7 +88,6 @@ def test_runup_history_matches_state_space(runup):
     assert r.crosscheck["history_rms_rel_err"] < 5e-3
 
 
-@pytest.mark.slow
 def test_runup_history_matches_state_space_sparse(runup_sparse):
     """As above on the sparse spectrum (there the envelope check has periods to work on)."""
     system, r = runup_sparse

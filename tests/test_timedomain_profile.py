@@ -125,12 +125,14 @@ def test_step_too_large_for_highest_mode():
 
 
 def test_auto_solver_choice():
-    """auto → RK67 when a mode lies in [0.5, 1.05] f_exc,max (200 Hz here), else RK44."""
+    """auto → RK67 at ≥ 15 steps per period when a mode lies in [0.5, 1.05] f_exc,max
+    (200 Hz here), else RK44 at 10."""
     st = RunSettings()
     assert st.resolved([5.0, 60.0]).solver == "rk44"
     assert st.resolved([5.0, 150.0]).solver == "rk67"
-    assert st.resolved([5.0, 150.0]).step() == pytest.approx(1 / 2000)
-    assert st.resolved([5.0, 400.0]).step() == pytest.approx(1 / 4000)  # the mode sets the step
+    assert st.resolved([5.0, 150.0]).step() == pytest.approx(1 / 3000)  # RK67 at 15 steps per period
+    assert st.resolved([5.0, 400.0]).step() == pytest.approx(1 / 4000)  # the mode sets the step (RK44)
+    assert RunSettings(solver="rk44").resolved([5.0, 150.0]).step() == pytest.approx(1 / 2000)  # no auto
     assert 20.0 / RunSettings(mode_max_hz=233.3).step() == pytest.approx(
         46660
     )  # whole steps: ceil(20·10·233.3)

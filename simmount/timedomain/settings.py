@@ -26,6 +26,9 @@ STABILITY_MARGIN = 0.5
 # Implicit generalized-α is unconditionally stable, but a mode with fewer steps per
 # period than this is integrated meaninglessly (period error ≫ 1 %).
 MIN_STEPS_PER_MODE_PERIOD = 8
+# Steps per period of max(f_exc,max, f_mode,max) for solver "auto" when a coupled mode
+# sits in the upper half of the excitation range (see RunSettings.resolved).
+HOT_STEPS_PER_PERIOD = 15.0
 
 
 @dataclass(frozen=True)
@@ -108,13 +111,16 @@ class RunSettings:
         return SpeedProfile.table(self.table_time_s, self.table_rpm, ramp)
 
     def resolved(self, modes_hz) -> RunSettings:
-        """Settings with ``solver="auto"`` replaced by a concrete scheme.
+        """Settings with ``solver="auto"`` replaced by a concrete scheme (and step density).
 
-        RK44's relative frequency error is ≈ (ωh)⁴/120; at the default 10 steps per
-        period of f_exc,max it is 8e-5 at 0.5 f_exc,max but 8e-3 at f_exc,max, which a
-        resonance with ζ = 0.3 % amplifies ~1/ζ in a peak. So: RK67 (error ∝ (ωh)⁶)
-        when a coupled mode lies between 0.5 f_exc,max and f_exc,max, else RK44
-        (half the cost per step).
+        A response dominated by a ζ = 0.3 % mode near the excitation amplifies the
+        integrator's frequency error ~1/ζ. Measured on the tests' 24-mode system
+        (constant speed, 193 Hz, next to the 194.4 Hz mode, 0.25 s): RK44 at 10 steps
+        per period 9.5 % amplitude error, RK67 0.3 %, RK67 at 20 steps 0.003 %. So
+        when a coupled mode lies between 0.5 and 1.05 f_exc,max: RK67 with at least
+        `HOT_STEPS_PER_PERIOD` steps per period; otherwise RK44 at ``steps_per_period``
+        (the resonant modes then get ≥ 2× as many steps per period; measured run-up
+        error on the default scenario 3e-4 RMS).
         """
         f = np.asarray(modes_hz)
         out = replace(self, mode_max_hz=float(f.max()) if f.size else None)
@@ -122,7 +128,9 @@ class RunSettings:
             return out
         f_hi = self.speed_profile().max_excitation_hz()
         hot = np.any((f >= 0.5 * f_hi) & (f <= 1.05 * f_hi))
-        return replace(out, solver="rk67" if hot else "rk44")
+        if not hot:
+            return replace(out, solver="rk44")
+        return replace(out, solver="rk67", steps_per_period=max(self.steps_per_period, HOT_STEPS_PER_PERIOD))
 
     def with_rpm(self, start_rpm: float, stop_rpm: float) -> RunSettings:
         """Override as from ``--rpm START:STOP`` (equal values: constant speed)."""
