@@ -1,0 +1,89 @@
+"""The paper's three cases on the default scenario (slow: full optimisations), the optimal
+scenario round trip, and the time-domain check of an optimum."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from simmount.io.scenario import load_scenario
+from simmount.optimize.cases import optimal_scenario_dict, run_case
+from simmount.optimize.objective import evaluate
+from simmount.optimize.problem import build_problem
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = ROOT / "scenarios" / "default.toml"
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario(DEFAULT)
+
+
+@pytest.fixture(scope="module")
+def results(scenario):
+    return {c: run_case(scenario, c) for c in (1, 2, 3)}
+
+
+def test_initial_design_is_feasible(scenario):
+    # The Table 3 initial design meets the §IV limits under the scenario's load cases, so the
+    # reductions measure vibration, not constraint repair.
+    p = build_problem(scenario, 2)
+    assert evaluate(p, p.space.initial).feasible
+
+
+@pytest.mark.slow
+def test_case_ordering_and_feasibility(results):
+    # Paper Table 5 / §V: case 1 < case 2 < case 3 in reduction of |RZ|max (8.6, 26.9, 30.7 %).
+    red = {c: r.reduction_pct for c, (_, r) in results.items()}
+    assert all(r.feasible for _, r in results.values())
+    assert red[1] < red[2] <= red[3] + 1e-6, red
+    for p, r in results.values():
+        lo, hi = p.space.lower, p.space.upper
+        x = np.array([r.final[k] for k in p.space.names])
+        assert np.all(x >= lo) and np.all(x <= hi)  # bounds never left
+
+
+@pytest.mark.slow
+def test_reproducible(scenario, results):
+    _, again = run_case(scenario, 2)
+    assert again.final == results[2][1].final and again.evaluations == results[2][1].evaluations
+
+
+@pytest.mark.slow
+def test_optimal_scenario_round_trip(tmp_path, scenario, results):
+    # The written optimum loads and reproduces the optimiser's objective through `simmount frf`.
+    from simmount.io.toml_write import dumps
+    from simmount.optimize.cli_support import _rebase_paths
+
+    _, r = results[3]
+    d = _rebase_paths(optimal_scenario_dict(scenario, r), DEFAULT.parent, tmp_path)
+    path = tmp_path / "opt.toml"
+    path.write_text(dumps(d))
+    sc2 = load_scenario(path)
+    fb = [k for k, n in enumerate(sc2.system.foundation.mode_names) if n.startswith("Front bending")][0]
+    assert sc2.system.foundation.freq_hz[fb] == pytest.approx(r.final["f_fb"], rel=1e-12)
+    out = subprocess.run([sys.executable, "-m", "simmount.cli", "frf", str(path), "--rpm", "600:1400:10", "--json"],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    z = np.array(json.loads(out.stdout)["response_disp_m"]["passenger_centre"])
+    # the grid max can only be below the objective (which adds the resonance speeds); JSON rounds to 1e-12 m
+    assert z.max() <= r.objective_final_m * (1 + 1e-6) + 1e-12
+
+
+@pytest.mark.slow
+def test_time_domain_check_of_case2(results):
+    # Issue 5: in Exudyn, |RZ|max drops by the same percentage as the frequency-domain objective,
+    # within 2 points. Dwells from rest settle to e^{-ζωt} < 0.4 % at 20 Hz in 16 s, and the
+    # integrator's amplitude error is < 0.5 % (time-domain cross-checks): 2 points is loose.
+    from simmount.optimize.timecheck import time_domain_check
+
+    p, r = results[2]
+    c = time_domain_check(p, r, runup_s=10.0, record=False)
+    assert abs(c["difference_points"]) < 2.0, c
+    for design in c["dwells"].values():
+        for v in design.values():
+            assert v["time_m"] == pytest.approx(v["freq_m"], rel=0.01)
