@@ -40,49 +40,107 @@ def _ns(t) -> np.ndarray:
     return np.round(np.asarray(t) * 1e9).astype("int64").astype("timedelta64[ns]")
 
 
-def blueprint(mount_names, response_names, display_scale: float, arrow_scale: float) -> rrb.Blueprint:
-    mount_tabs = [
-        rrb.TimeSeriesView(origin=f"mounts/{m}", name=f"mount {m}: force [N], deflection [m]")
-        for m in mount_names
+def blueprint(mount_names, response_names, display_scale: float, arrow_scale: float, timeline: str = "time"):
+    """The default layout: 3D view and summary on the left; per-mount, engine,
+    foundation and input tabs, the passenger-compartment response and the
+    envelope-vs-|F|(rpm) views on the right. One unit per plot."""
+    ts = rrb.TimeSeriesView
+
+    def mount_tab(m):
+        return rrb.Vertical(
+            ts(origin=f"mounts/{m}/force_global", name=f"{m}: force on the foundation, global [N]"),
+            ts(origin=f"mounts/{m}/force_local", name=f"{m}: force in mount axes p, q, r [N]"),
+            ts(origin=f"mounts/{m}/deflection_local", name=f"{m}: deflection in mount axes [m]"),
+            name=f"mount {m}",
+        )
+
+    response = [
+        rrb.Vertical(
+            ts(origin=f"response/{p}/displacement", name=f"{p}: displacement [m]"),
+            ts(origin=f"response/{p}/acceleration", name=f"{p}: acceleration [m/s²]"),
+            name=f"response {p}",
+        )
+        for p in response_names
     ]
+    envelope = [
+        ts(
+            origin="envelope",
+            contents=[f"envelope/{m}/**" for m in mount_names],
+            name="|F| per mount [N]: run-up envelope and Eq. 14 (core on the rpm timeline)",
+        )
+    ]
+    if response_names:
+        envelope.append(
+            ts(
+                origin="envelope",
+                contents=[f"envelope/{p}/**" for p in response_names],
+                name="|u_z| passenger compartment [m]: run-up envelope and Eq. 14",
+            )
+        )
+    right = [
+        rrb.Tabs(
+            *[mount_tab(m) for m in mount_names],
+            rrb.Vertical(
+                ts(origin="engine/translation", name="x_cg [m]"),
+                ts(origin="engine/rotation", name="θ_cg [rad]"),
+                name="engine CG",
+            ),
+            ts(origin="foundation", name="foundation modal coordinates"),
+            rrb.Vertical(
+                ts(origin="input/rpm", name="engine speed [rpm]"),
+                ts(origin="input/force_z", name="F_z, Eq. 12 [N]"),
+                name="speed and force",
+            ),
+        )
+    ]
+    if response:
+        right.append(rrb.Tabs(*response) if len(response) > 1 else response[0])
+    right.append(rrb.Horizontal(*envelope))
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.Spatial3DView(
                     origin="world",
-                    name=f"engine on mounts (motion ×{display_scale:.3g}, "
-                    f"force arrows {arrow_scale:.2g} m/N)",
+                    name=f"engine on mounts (motion ×{display_scale:.3g}, force arrows {arrow_scale:.2g} m/N)",
                 ),
                 rrb.TextDocumentView(origin="summary", name="summary"),
                 row_shares=[3, 2],
             ),
-            rrb.Vertical(
-                rrb.Tabs(
-                    *mount_tabs,
-                    rrb.TimeSeriesView(origin="engine", name="engine CG"),
-                    rrb.TimeSeriesView(origin="foundation", name="foundation modal coordinates"),
-                    rrb.TimeSeriesView(origin="input", name="speed and force"),
-                ),
-                rrb.TimeSeriesView(
-                    origin="response", name="passenger compartment: displacement, acceleration"
-                ),
-                rrb.TimeSeriesView(
-                    origin="envelope", name="|F| per mount: run-up envelope and core (select rpm timeline)"
-                ),
-            ),
+            rrb.Vertical(*right, row_shares=[3, 2, 2][: len(right)]),
             column_shares=[2, 3],
         ),
-        rrb.TimePanel(timeline="time"),
+        rrb.TimePanel(timeline=timeline),
         collapse_panels=False,
     )
 
 
-def _box_half_sizes(mass: float, inertia: np.ndarray) -> np.ndarray:
-    """Half sizes of the uniform box with the engine's mass and principal moments (drawing only)."""
-    i = np.sort(np.linalg.eigvalsh(inertia))[::-1]
-    # I_a = m (b² + c²)/12 ... solve for squared edges
-    s = 6.0 / mass * np.array([-i[0] + i[1] + i[2], i[0] - i[1] + i[2], i[0] + i[1] - i[2]])
-    return 0.5 * np.sqrt(np.clip(s, 1e-4, None))
+def _equivalent_box(mass: float, inertia: np.ndarray):
+    """Half sizes and orientation (quaternion x, y, z, w) of the uniform box with the
+    engine's mass and principal moments of inertia (drawing only):
+    a_k² = 6 (I_i + I_j − I_k) / m along principal axis k."""
+    w, v = np.linalg.eigh(inertia)
+    if np.linalg.det(v) < 0:
+        v[:, 0] = -v[:, 0]
+    edges2 = 6.0 / mass * (w.sum() - 2 * w)
+    half = 0.5 * np.sqrt(np.clip(edges2, 1e-4, None))
+    return half, _matrix_to_quat(v)
+
+
+def _matrix_to_quat(r: np.ndarray) -> np.ndarray:
+    """Quaternion (x, y, z, w) of a proper rotation matrix (Shepperd's method)."""
+    tr = np.trace(r)
+    if tr > 0:
+        s = 2.0 * np.sqrt(tr + 1.0)
+        return np.array([(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, 0.25 * s])
+    i = int(np.argmax(np.diag(r)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * np.sqrt(1.0 + r[i, i] - r[j, j] - r[k, k])
+    q = np.zeros(4)
+    q[i] = 0.25 * s
+    q[j] = (r[j, i] + r[i, j]) / s
+    q[k] = (r[k, i] + r[i, k]) / s
+    q[3] = (r[k, j] - r[j, k]) / s
+    return q
 
 
 def _rotvec_to_quat(rv: np.ndarray) -> np.ndarray:
@@ -183,7 +241,8 @@ class RunRecorder:
         self.rec.log(
             "world/engine/box",
             rr.Boxes3D(
-                half_sizes=[_box_half_sizes(e.mass, e.inertia)],
+                half_sizes=[_equivalent_box(e.mass, e.inertia)[0]],
+                quaternions=[_equivalent_box(e.mass, e.inertia)[1]],
                 colors=[(120, 140, 200, 255)],
                 fill_mode="MajorWireframe",
             ),

@@ -146,3 +146,20 @@ def test_run_scenario_interface_and_json(tmp_path, monkeypatch):
     assert j["rrd"].startswith("logs/run-unit-") and (tmp_path / j["rrd"]).stat().st_size > 0
     assert seen and seen[-1][0] == pytest.approx(1.0)
     assert "peak |F| mount mount1" in rep.summary_text()  # the CLI adds where the .rrd is and how to open it
+
+
+def test_engine_box_matches_inertia():
+    """The drawn box has the engine's mass and principal moments: a uniform box of
+    edges 2h has I_k = m (4h_i² + 4h_j²)/12 about its axes, rotated by the quaternion
+    into the inertia tensor's principal frame (scipy's Rotation as the independent check)."""
+    from scipy.spatial.transform import Rotation
+
+    from simmount.model import inertia_tensor
+    from simmount.recording import _equivalent_box
+
+    inertia = inertia_tensor(8.51, 24.18, 19.09, 0.54, 5.39, 0.27)
+    half, quat = _equivalent_box(225.0, inertia)
+    e2 = (2 * half) ** 2
+    i_box = 225.0 / 12 * np.diag([e2[1] + e2[2], e2[0] + e2[2], e2[0] + e2[1]])
+    r = Rotation.from_quat(quat).as_matrix()
+    np.testing.assert_allclose(r @ i_box @ r.T, inertia, atol=1e-9)
