@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import SystemMatrices, assemble
-from .excitation import Unbalance, engine_load_shape, excitation_frequency, second_order_force, crank_speed
+from .excitation import Unbalance, crank_speed, engine_load_shape, excitation_frequency, second_order_force
 from .model import MountSystem
 from .modes import undamped_modes
 

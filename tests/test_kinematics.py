@@ -5,7 +5,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from simmount.assembly import (
-    coupled_mass, coupled_stiffness, engine_mount_stiffness, foundation_coupling_stiffness, mount_operators,
+    coupled_mass,
+    coupled_stiffness,
+    engine_mount_stiffness,
+    foundation_coupling_stiffness,
+    mount_operators,
 )
 from simmount.kinematics import mount_point_displacement, transformation_matrix
 from tests.conftest import paper_like_system

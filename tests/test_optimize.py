@@ -4,7 +4,14 @@ import numpy as np
 import pytest
 
 from simmount.model import Engine, Foundation, Mount, MountSystem
-from simmount.optimize.constraints import G, LoadCase, Limits, constraint_values, exterior_penalty, static_mount_deflections
+from simmount.optimize.constraints import (
+    G,
+    Limits,
+    LoadCase,
+    constraint_values,
+    exterior_penalty,
+    static_mount_deflections,
+)
 from simmount.optimize.search import global_search, nelder_mead
 
 M, KS, KR, A, B = 200.0, 6.0e4, 2.5e5, 0.4, 0.3

@@ -8,8 +8,14 @@ from simmount.excitation import Unbalance, engine_load_shape, second_order_force
 from simmount.model import Engine, Foundation, Mount, MountSystem
 from simmount.modes import coupled_modes, undamped_modes
 from simmount.response import (
-    direct_frf, engine_load, foundation_response_to_mount_forces, harmonic_response, modal_damping_matrix,
-    modal_frf, rigid_foundation_response, unbalance_response,
+    direct_frf,
+    engine_load,
+    foundation_response_to_mount_forces,
+    harmonic_response,
+    modal_damping_matrix,
+    modal_frf,
+    rigid_foundation_response,
+    unbalance_response,
 )
 from tests.conftest import paper_like_system
 

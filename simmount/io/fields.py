@@ -56,7 +56,7 @@ class Table:
             return default
         return self.data[key]
 
-    def table(self, key: str, default=_MISSING) -> "Table":
+    def table(self, key: str, default=_MISSING) -> Table:
         v = self.raw(key, {} if default is not _MISSING else _MISSING)
         if not isinstance(v, dict):
             raise self.error(key, f"is a {type(v).__name__}", "a table")

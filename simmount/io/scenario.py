@@ -224,7 +224,7 @@ def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
     elif kind == "file":
         f = load_foundation(_resolve(base, t.str("file")))
     else:
-        from ..structure import load_structure, reduce_structure  # noqa: PLC0415 (heavy, optional)
+        from ..structure import load_structure, reduce_structure
 
         attach = {m.foundation_point: engine.cg + m.offset for m in mounts}
         fe = load_structure(_resolve(base, t.str("structure")), attach, resp_pos)

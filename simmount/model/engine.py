@@ -59,5 +59,5 @@ class Engine:
         me[3:, 3:] = self.inertia
         return me
 
-    def with_inertia(self, inertia: np.ndarray) -> "Engine":
+    def with_inertia(self, inertia: np.ndarray) -> Engine:
         return Engine(self.mass, np.asarray(inertia, float), self.cg)

@@ -67,14 +67,14 @@ class Foundation:
             return self.mode_names[k]
         return f"foundation mode {k + 1}"
 
-    def with_frequency(self, k: int, freq_hz: float) -> "Foundation":
+    def with_frequency(self, k: int, freq_hz: float) -> Foundation:
         """Copy with mode ``k`` retuned to ``freq_hz`` (shape and modal mass kept),
         the paper's case-3 design variable."""
         f = self.freq_hz.copy()
         f[k] = freq_hz
         return replace(self, freq_hz=f)
 
-    def truncated(self, n_modes: int) -> "Foundation":
+    def truncated(self, n_modes: int) -> Foundation:
         """Copy keeping the first ``n_modes`` modes."""
         return replace(
             self,
@@ -85,12 +85,12 @@ class Foundation:
             mode_names=tuple(self.mode_names[:n_modes]),
         )
 
-    def rigid(self) -> "Foundation":
+    def rigid(self) -> Foundation:
         """The same points on rigid ground (no modes)."""
         return self.truncated(0)
 
     @staticmethod
-    def rigid_ground(point_names, points) -> "Foundation":
+    def rigid_ground(point_names, points) -> Foundation:
         points = np.asarray(points, float).reshape(len(point_names), 3)
         return Foundation(
             np.zeros(0), np.zeros(0), np.zeros(0), tuple(point_names), points,

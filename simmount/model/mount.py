@@ -53,12 +53,12 @@ class Mount:
         r = self.rotation
         return (r * self.damping) @ r.T
 
-    def with_offset(self, offset) -> "Mount":
+    def with_offset(self, offset) -> Mount:
         return replace(self, offset=np.asarray(offset, float))
 
-    def with_rotation(self, rotation) -> "Mount":
+    def with_rotation(self, rotation) -> Mount:
         return replace(self, rotation=np.asarray(rotation, float))
 
-    def with_stiffness(self, stiffness, damping=None) -> "Mount":
+    def with_stiffness(self, stiffness, damping=None) -> Mount:
         d = self.damping if damping is None else np.asarray(damping, float)
         return replace(self, stiffness=np.asarray(stiffness, float), damping=d)

@@ -8,7 +8,6 @@ import numpy as np
 
 from .engine import Engine
 from .foundation import Foundation
-from .mount import Mount
 
 
 @dataclass(frozen=True)
@@ -43,16 +42,16 @@ class MountSystem:
     def mount_names(self) -> tuple:
         return tuple(m.name for m in self.mounts)
 
-    def with_foundation(self, foundation: Foundation) -> "MountSystem":
+    def with_foundation(self, foundation: Foundation) -> MountSystem:
         return replace(self, foundation=foundation)
 
-    def with_rigid_foundation(self) -> "MountSystem":
+    def with_rigid_foundation(self) -> MountSystem:
         return replace(self, foundation=self.foundation.rigid())
 
-    def with_mounts(self, mounts) -> "MountSystem":
+    def with_mounts(self, mounts) -> MountSystem:
         return replace(self, mounts=tuple(mounts))
 
-    def with_engine(self, engine: Engine) -> "MountSystem":
+    def with_engine(self, engine: Engine) -> MountSystem:
         return replace(self, engine=engine)
 
     def mount_points_global(self) -> np.ndarray:

@@ -145,7 +145,7 @@ def table5_text(results) -> str:
     lines.append(f"{'|RZ|max [m]':<12}{results[0].objective_initial_m:16.4e}"
                  + "".join(f"{r.objective_final_m:16.4e}" for r in results))
     lines.append(f"{'reduction %':<12}{0.0:16.1f}" + "".join(f"{r.reduction_pct:16.1f}" for r in results))
-    lines.append(f"{'feasible':<12}{'':>16}" + "".join(f"{str(r.feasible):>16}" for r in results))
+    lines.append(f"{'feasible':<12}{'':>16}" + "".join(f"{r.feasible!s:>16}" for r in results))
     lines.append(f"{'evaluations':<12}{'':>16}" + "".join(f"{r.evaluations:16d}" for r in results))
     lines.append(f"{'wall [s]':<12}{'':>16}" + "".join(f"{r.wall_s:16.2f}" for r in results))
     return "\n".join(lines)

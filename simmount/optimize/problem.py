@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import InputError
 from ..io.fields import Table
 from ..io.scenario import Scenario, speed_grid
-from .constraints import LoadCase, Limits
+from .constraints import Limits, LoadCase
 from .objective import Problem
 from .variables import TABLE3, DesignSpace
 

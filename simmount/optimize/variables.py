@@ -82,7 +82,7 @@ class DesignSpace:
             v["S3"], v["d3"] = v["S2"], v["d2"]
         return {k: v[k] for k, _ in TABLE3 + (FOUNDATION_VARIABLE,) if k in v}
 
-    def with_foundation_frequency(self, bounds_hz, initial_hz, mode_index) -> "DesignSpace":
+    def with_foundation_frequency(self, bounds_hz, initial_hz, mode_index) -> DesignSpace:
         return replace(
             self, names=self.names + ("f_fb",), lower=np.append(self.lower, bounds_hz[0]),
             initial=np.append(self.initial, initial_hz), upper=np.append(self.upper, bounds_hz[1]),
