@@ -422,8 +422,8 @@ def _fault(part: TimeHistory, limits, system) -> str | None:
             j = int(np.flatnonzero(over)[0])
             return (
                 f"mount {system.mounts[i].name} driven past its stop along {'pqr'[a]}: deflection "
-                f"{1e3 * d[j]:.2f} mm at t = {part.time_s[j]:.4g} s ({part.rpm[j]:.0f} rpm), limits "
-                f"+{1e3 * stop.limit_pos_m:.2f} / −{1e3 * stop.limit_neg_m:.2f} mm"
+                f"{1e3 * d[j]:.4g} mm at t = {part.time_s[j]:.4g} s ({part.rpm[j]:.0f} rpm), limits "
+                f"+{1e3 * stop.limit_pos_m:.4g} / −{1e3 * stop.limit_neg_m:.4g} mm"
             )
     return None
 
