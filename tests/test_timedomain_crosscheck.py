@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_timedomain_model import UNBALANCE, make_system
+from test_timedomain_model import PAPER_LIKE_HZ, UNBALANCE, make_system
 
 from simmount.response import unbalance_response
 from simmount.timedomain import RunSettings, run
@@ -172,4 +172,25 @@ def test_other_profiles_starts_and_solvers_match_state_space(kw):
     error 0.25 %·(f/100 Hz)²·(h/1e-4)² (notes) is ≤ 0.06 % up to 200 Hz."""
     system = make_system()
     r = run(system, UNBALANCE, RunSettings(**kw), record=False)
+    assert r.crosscheck["history_rms_rel_err"] < 5e-3
+
+
+def test_decimated_output_is_uniform_whatever_the_chunk_length():
+    """output_rate_hz = 1 kHz at h = 0.25 ms (every 4th step) with a chunk length that
+    is no whole number of output intervals and a duration off the grid: samples stay
+    exactly 1 ms apart (Exudyn's sensor clock restarts per chunk, so chunks are cut
+    to whole output intervals) and the history still matches the reference (0.5 %)."""
+    system = make_system(PAPER_LIKE_HZ[:12])
+    st = RunSettings(
+        profile="linear",
+        start_rpm=1000,
+        stop_rpm=2000,
+        duration_s=1.3005,
+        step_s=2.5e-4,
+        output_rate_hz=1000.0,
+        chunk_s=0.3333,
+    )
+    r = run(system, UNBALANCE, st, record=False)
+    np.testing.assert_allclose(np.diff(r.history.time_s), 1e-3, rtol=1e-9)
+    assert r.history.time_s[-1] == pytest.approx(1.3)
     assert r.crosscheck["history_rms_rel_err"] < 5e-3

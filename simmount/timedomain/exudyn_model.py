@@ -458,6 +458,8 @@ class ChunkSolver:
         self.ss = ss
         self.t = 0.0
         self.steps = 0
+        self.dt_out = output_every * step_s
+        self.last_j = -1
 
     def solve(self, t_end: float) -> None:
         nsteps = max(1, int(round((t_end - self.t) / self.h)))
@@ -507,8 +509,13 @@ class ChunkSolver:
             rhs -= mv(fr["d"], z_t)
         return mv(fr["m_inv"], rhs)
 
-    def read(self, first: bool) -> dict:
-        """Sensor data of the last chunk (its first sample dropped unless ``first``).
+    def read(self, first: bool = False) -> dict:
+        """Sensor data of the last chunk on the output grid t = j · output_every · h.
+
+        Samples already returned (a chunk's first sample repeats the previous chunk's
+        last) and samples off the grid (Exudyn also records a chunk's start and end)
+        are dropped, so the histories are uniformly sampled whatever the chunk length.
+        ``first`` is kept for compatibility and ignored.
 
         Returns
         -------
@@ -518,8 +525,12 @@ class ChunkSolver:
         """
         mbs = self.model.mbs
         s = self.model.sensors
-        k = 0 if first else 1
-        get = lambda i: mbs.GetSensorStoredData(i)[k:]
+        t_all = mbs.GetSensorStoredData(s["eng_disp"])[:, 0]
+        j = t_all / self.dt_out
+        keep = (np.abs(j - np.round(j)) < 1e-6) & (np.round(j) > self.last_j)
+        if np.any(keep):
+            self.last_j = int(np.round(j[keep][-1]))
+        get = lambda i: mbs.GetSensorStoredData(i)[keep]  # noqa: E731
         d = get(s["eng_disp"])
         out = {"time_s": d[:, 0].copy()}
         out["engine"] = np.vstack([d[:, 1:4].T, get(s["eng_rot"])[:, 1:4].T])

@@ -300,6 +300,9 @@ def run(
         versions["rerun_sdk"] = recorder.sdk_version
 
     solver = ex.ChunkSolver(model, settings.solver, h, settings.output_every())
+    # chunks of whole output intervals: Exudyn's sensor clock restarts at each chunk's start
+    k_out = settings.output_every()
+    chunk_len = max(1, round(settings.chunk_s / (k_out * h))) * k_out * h
     t_total = profile.duration_s
     parts = []
     error = None
@@ -310,7 +313,7 @@ def run(
     try:
         k = 0
         while solver.t < t_total - 0.5 * h:
-            t_end = min(t_total, solver.t + settings.chunk_s)
+            t_end = min(t_total, solver.t + chunk_len)
             ti = time.perf_counter()
             solver.solve(t_end)
             raw = solver.read(first=(k == 0))
