@@ -16,7 +16,8 @@ One ``.rrd`` per run with an embedded default blueprint. Layout (entity paths):
   mount-force arrows [m per N stated in the view name].
 
 Timelines: ``time`` (duration, integer ns) and, when the speed never decreases,
-``rpm`` (integer sequence). Time series are logged columnar (`send_columns`);
+``rpm`` (integer sequence) on the speed/force input, the global mount forces, the
+response displacements, the envelopes and the 3D view. Time series are logged columnar (`send_columns`);
 the file is finalised on `finish`, also after a fault or Ctrl-C, with the run
 marked complete or incomplete in the ``simmount`` recording property and the
 summary.
@@ -305,26 +306,32 @@ class RunRecorder:
             self.display_scale, self.arrow_scale = scale, arrow
             self._open(scale, arrow)
         rec = self.rec
+        # the rpm index (a second 8-byte column per row) only where a plot against speed
+        # is wanted: speed/force input, global mount forces, response displacement
         idx = self._indexes(h.time_s, h.rpm)
-        send = lambda path, y: rr.send_columns(
-            path,
-            indexes=idx,
-            columns=rr.Scalars.columns(scalars=np.ascontiguousarray(y)),
-            recording=rec,
-        )
+        idx_t = idx[:1]
+
+        def send(path, y, index=idx):
+            rr.send_columns(
+                path,
+                indexes=index,
+                columns=rr.Scalars.columns(scalars=np.ascontiguousarray(y)),
+                recording=rec,
+            )
+
         send("input/rpm", h.rpm)
         send("input/force_z", h.force_z)
-        send("engine/translation", h.engine[:3].T)
-        send("engine/rotation", h.engine[3:].T)
+        send("engine/translation", h.engine[:3].T, idx_t)
+        send("engine/rotation", h.engine[3:].T, idx_t)
         for i, m in enumerate(s.mount_names):
             send(f"mounts/{m}/force_global", h.mount_force[i].T)
-            send(f"mounts/{m}/force_local", h.mount_force_local[i].T)
-            send(f"mounts/{m}/deflection_local", h.mount_deflection_local[i].T)
+            send(f"mounts/{m}/force_local", h.mount_force_local[i].T, idx_t)
+            send(f"mounts/{m}/deflection_local", h.mount_deflection_local[i].T, idx_t)
         for j, p in enumerate(s.response_points):
             send(f"response/{p}/displacement", h.response_disp[j].T)
-            send(f"response/{p}/acceleration", h.response_acc[j].T)
+            send(f"response/{p}/acceleration", h.response_acc[j].T, idx_t)
         if h.modal.shape[0]:
-            send("foundation/modal", h.modal.T)
+            send("foundation/modal", h.modal.T, idx_t)
         self._log_frames(h, frames_per_s)
 
     def _log_frames(self, h, fps: float) -> None:
