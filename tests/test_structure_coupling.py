@@ -14,6 +14,7 @@ from simmount.model import Engine, Mount, MountSystem, axis_angle_rotation, iner
 from simmount.modes import coupled_modes
 from simmount.response import force_transmissibility, unbalance_response
 from simmount.structure import full_model, load_structure, reduce_structure
+from simmount.structure.reduction import n_modes_below
 from simmount.structure.report import coupling_error_pct, table2_rows
 
 STRUCTURE = Path(__file__).resolve().parents[1] / "scenarios" / "jeep_structure.toml"
@@ -46,9 +47,24 @@ def test_foundation_shapes_are_the_fe_shapes(setup):
     assert fnd.point_names == ("mount1", "mount2", "mount3", "passenger_centre")
     np.testing.assert_allclose(fnd.modal_mass, 1.0)
     np.testing.assert_allclose(fnd.damping_ratio, 0.003)  # stated in the structure TOML
-    # K_g = ω² for mass-normalised shapes: check by the Rayleigh quotient of the
-    # static response at mount 2 — u^T K u of a mode equals ω² (independent of assembly)
     assert all(name for name in fnd.mode_names)
+    # independent check of u_c and K_g: the static deflection of the attach point
+    # under a unit force, K⁻¹ f from a direct sparse solve, is the modal sum
+    # Σ φ φᵀ / ω² over all modes; 24 modes recover most of it and never exceed it
+    # (each term is positive), and 24 modes + residual vectors recover it exactly.
+    import scipy.sparse.linalg as spla
+
+    d = fe.attach_dofs[1][2]
+    rhs = np.zeros(fe.n_dof)
+    rhs[d] = 1.0
+    exact = spla.spsolve(fe.k.tocsc(), rhs)[d]
+    phi = fnd.shape_at("mount2")[2]
+    modal = np.sum(phi**2 / fnd.omega**2)
+    assert 0.5 * exact < modal <= exact * (1 + 1e-9)
+    res = reduce_structure(fe, 24, "residual")
+    phi_r = res.shape_at("mount2")[2]
+    # exact to solver round-off: the static shapes are in the reduced basis
+    assert np.sum(phi_r**2 / res.omega**2) == pytest.approx(exact, rel=1e-8)
 
 
 def test_table2_without_correction_is_paper_like(setup):
@@ -99,13 +115,17 @@ def _mag(f):
 
 @pytest.mark.slow
 def test_forced_response_residual_within_1_percent(setup):
-    # 2nd-order unbalance over 600–6000 rpm (the paper's Figs. 5–10 range); the
-    # issue's target: transmitted forces within 1 % of the full model
+    # 2nd-order unbalance over 600–6000 rpm (the paper's Figs. 5–10 range, 20–200 Hz);
+    # the target: transmitted forces within 1 % of the full model. The static
+    # correction fixes the flexibility below the kept modes only, so the kept modes
+    # must span the band with margin: all modes up to 1.25 x 200 Hz, plus 9 residual vectors.
     fe, system, full = setup
     ub = Unbalance(0.55, 0.044, 0.150, 0.05)
     rpm = np.arange(600.0, 6001.0, 20.0)
     ref = _mag(full.unbalance_mount_forces(ub, rpm))
-    red = system.with_foundation(reduce_structure(fe, 24, "residual", residual_order=2))
+    n = n_modes_below(fe, 1.25 * 200.0)
+    red = system.with_foundation(reduce_structure(fe, n, "residual"))
+    assert red.foundation.n_modes == n + 9
     got = unbalance_response(red, ub, rpm).mount_force_magnitude()
     rel = np.abs(got - ref) / ref
     assert rel.max() < 0.01

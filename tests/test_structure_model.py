@@ -47,7 +47,6 @@ def test_total_mass_is_conserved(fe, params):
     beam_mass = 0.0
     p = params.frame
     sec_of = {"rail_front": p.rail_front, "rail_mid": p.rail_mid, "rail_rear": p.rail_rear, "bracket": p.bracket}
-    cm_secs = iter([])
     for (a, b), g in zip(fe.elements, fe.element_group):
         length = np.linalg.norm(fe.nodes[a] - fe.nodes[b])
         if g == "cross_member":
@@ -56,7 +55,6 @@ def test_total_mass_is_conserved(fe, params):
         else:
             sec = sec_of[g]
         beam_mass += sec.mass_per_length * length
-    del cm_secs
     expected = beam_mass + params.body.mass + params.front_axle.mass + params.rear_axle.mass
     for d in range(3):
         u = rigid_translation(fe, d)
@@ -135,3 +133,22 @@ def test_table1_rows_cover_the_paper():
     rows = table1_rows(build_structure(read_structure_params(STRUCTURE), ATTACH, RESPONSE))
     assert [r["mode"] for r in rows] == [t[0] for t in TABLE1]
     assert len({r["model_mode"] for r in rows}) == len(rows)  # one model mode per paper mode
+
+
+# Achieved calibration (docs/structure.md). The target is 5 % for every
+# row; these rows fall short and are bounded by what the committed calibration
+# reaches (rounded up), so that a regression shows while the shortfall stays visible:
+SHORTFALL_TOL_PCT = {2: 23.0, 3: 13.0, 5: 7.0, 12: 10.0}
+# rows whose mode type the classifier identifies fully (the others match in
+# family only: region front/rear or body dominance differs)
+FULL_TYPE_ROWS = {1, 2, 4, 5, 6, 7, 9, 10, 15, 16, 24}
+
+
+def test_table1_calibration_within_stated_tolerance():
+    rows = table1_rows(build_structure(read_structure_params(STRUCTURE), ATTACH, RESPONSE))
+    for r in rows:
+        tol = SHORTFALL_TOL_PCT.get(r["mode"], TABLE1_TOL_PCT)
+        assert abs(r["error_pct"]) <= tol, r
+        assert r["type_match"] >= (1.0 if r["mode"] in FULL_TYPE_ROWS else 0.5), r
+    within = sum(abs(r["error_pct"]) <= TABLE1_TOL_PCT for r in rows)
+    assert within >= 13  # of the 17 listed modes

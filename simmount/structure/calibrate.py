@@ -62,7 +62,8 @@ KNOBS = (
     ("front_axle", "radius_of_gyration_m", 0, 0.35, 0.70, "A"),
     ("rear_axle", "radius_of_gyration_m", 0, 0.35, 0.70, "A"),
     ("body", "mount_k_vertical_N_per_m", None, 3.0e5, 1.0e7, "A"),
-    ("body", "mount_k_shear_N_per_m", None, 1.0e5, 5.0e6, "A"),
+    ("body", "mount_k_longitudinal_N_per_m", None, 1.0e5, 5.0e6, "A"),
+    ("body", "mount_k_lateral_N_per_m", None, 1.0e5, 5.0e6, "A"),
     ("body", "radius_of_gyration_m", 0, 0.45, 0.80, "A"),
     ("body", "radius_of_gyration_m", 1, 0.70, 1.40, "A"),
     ("body", "radius_of_gyration_m", 2, 0.80, 1.50, "A"),
@@ -75,6 +76,9 @@ KNOBS = (
     ("frame.rail_front", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
     ("frame.rail_front", "nsm_kg_per_m", None, 2.0, 60.0, "B"),
     ("frame.rail_rear", "nsm_kg_per_m", None, 2.0, 60.0, "B"),
+    ("frame.rail_mid", "nsm_kg_per_m", None, 2.0, 40.0, "B"),
+    ("frame.rail_mid", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
+    ("frame.rail_rear", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
 )
 
 _FIELD = {  # TOML key -> dataclass attribute
@@ -82,7 +86,8 @@ _FIELD = {  # TOML key -> dataclass attribute
     "tyre_k_vertical_N_per_m": "tyre_k_vertical", "tyre_k_lateral_N_per_m": "tyre_k_lateral",
     "tyre_k_longitudinal_N_per_m": "tyre_k_longitudinal", "mass_kg": "mass",
     "radius_of_gyration_m": "radius_of_gyration", "mount_k_vertical_N_per_m": "mount_k_vertical",
-    "mount_k_shear_N_per_m": "mount_k_shear", "i_y_m4": "i_y", "i_z_m4": "i_z", "j_m4": "j",
+    "mount_k_longitudinal_N_per_m": "mount_k_longitudinal",
+    "mount_k_lateral_N_per_m": "mount_k_lateral", "i_y_m4": "i_y", "i_z_m4": "i_z", "j_m4": "j",
     "nsm_kg_per_m": "nsm",
 }
 
@@ -142,15 +147,26 @@ def residuals(p: StructureParams, rows=None) -> np.ndarray:
     return np.array(r1 + r2)
 
 
-def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verbose: bool = True) -> StructureParams:
-    """Fit `KNOBS` to Table 1 (two stages and a joint polish). Returns the calibrated parameters."""
+def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verbose: bool = True,
+              local: float | None = None) -> StructureParams:
+    """Fit `KNOBS` to Table 1. Returns the calibrated parameters.
+
+    Default: two staged global searches and a joint polish (from the priors).
+    ``local=F``: one joint differential-evolution search within a factor F of the
+    current values (and the global bounds), then the polish — a refinement of an
+    earlier calibration.
+    """
     lo = np.log([k[3] for k in KNOBS])
     hi = np.log([k[4] for k in KNOBS])
     x = np.log(np.clip([max(get_knob(p, k), 1e-9) for k in KNOBS], np.exp(lo) * 1.0001, np.exp(hi) * 0.9999))
     stages = (("A", list(range(10))), ("B", list(range(10, len(TABLE1)))), ("AB", None))
+    if local is not None:
+        lo = np.maximum(lo, x - np.log(local))
+        hi = np.minimum(hi, x + np.log(local))
+        stages = (("AB*", None),)
     best = {"cost": float(np.sum(residuals(set_knobs(p, np.exp(x))) ** 2)), "x": x.copy()}
     for name, rows in stages:
-        free = [i for i, k in enumerate(KNOBS) if k[5] in name]
+        free = [i for i, k in enumerate(KNOBS) if k[5] in name.rstrip("*")]
 
         def fun(z, free=free, rows=rows):
             xx = best["x"].copy()
@@ -165,7 +181,7 @@ def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verb
 
         x = best["x"].copy()
         t0 = time.time()
-        if name in ("A", "B"):
+        if name in ("A", "B", "AB*"):
             # mode types switch discretely with the frame sections: a global, derivative-free search first
             de = scipy.optimize.differential_evolution(
                 lambda z: float(np.sum(fun(z) ** 2)), list(zip(lo[free], hi[free])), x0=x[free],
@@ -218,12 +234,14 @@ def main(argv=None) -> int:
     ap.add_argument("--structure", default=str(Path(__file__).resolve().parents[2] / "scenarios" / "jeep_structure.toml"))
     ap.add_argument("--write", action="store_true", help="write the calibrated values into the TOML file")
     ap.add_argument("--max-nfev", type=int, default=60, help="function evaluations per least-squares stage")
-    ap.add_argument("--de-maxiter", type=int, default=25, help="generations of the frame-stage global search")
+    ap.add_argument("--de-maxiter", type=int, default=25, help="generations of each global search")
+    ap.add_argument("--local", type=float, default=None, metavar="F",
+                    help="refine the file's values: one joint search within a factor F of them")
     args = ap.parse_args(argv)
     from .report import format_table1, table1_rows
 
     p = read_structure_params(args.structure)
-    p = calibrate(p, args.max_nfev, args.de_maxiter)
+    p = calibrate(p, args.max_nfev, args.de_maxiter, local=args.local)
     fe = build_structure(p, DEFAULT_ATTACH_POINTS, DEFAULT_RESPONSE_POINTS)
     print(format_table1(table1_rows(fe)))
     for knob in KNOBS:

@@ -73,7 +73,7 @@ class ModeType:
         if self.kind == "sprung":
             return f"Sprung mass {self.motion}" + (" (body dominant)" if self.body_dominant else "")
         fam = list(self.families)
-        if fam and fam[0] == "bending" and self.order >= 2 and not self.region:
+        if fam and fam[0] == "bending" and self.order >= 2:
             fam[0] = f"{ORDINALS.get(self.order, f'{self.order}th')} bending"
         text = " + ".join(fam) if fam else "frame"
         if self.yaw:

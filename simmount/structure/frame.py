@@ -274,7 +274,7 @@ def build_structure(params: StructureParams, attach_points: dict, response_point
 
     # body mounts
     b = params.body
-    kbm = np.diag([b.mount_k_shear, b.mount_k_shear, b.mount_k_vertical])
+    kbm = np.diag([b.mount_k_longitudinal, b.mount_k_lateral, b.mount_k_vertical])
     for xm in b.mount_x:
         i = station_index(xm)
         for rail in (left, right):

@@ -69,8 +69,9 @@ class BodyParams:
         About x, y, z through the CG [m] (principal axes = vehicle axes).
     mount_x : ndarray, shape (n_stations,)
         Body-mount stations [m]; one mount on each rail per station.
-    mount_k_vertical, mount_k_shear : float
-        Stiffness of one body mount, vertical and horizontal [N/m].
+    mount_k_vertical, mount_k_longitudinal, mount_k_lateral : float
+        Stiffness of one body mount: compression (vertical) and the two radial
+        (shear) rates [N/m].
     """
 
     mass: float
@@ -78,7 +79,8 @@ class BodyParams:
     radius_of_gyration: np.ndarray
     mount_x: np.ndarray
     mount_k_vertical: float
-    mount_k_shear: float
+    mount_k_longitudinal: float
+    mount_k_lateral: float
 
     def inertia(self) -> np.ndarray:
         """Principal inertia tensor about the CG [kg m^2], shape (3, 3)."""
@@ -250,7 +252,8 @@ def parse_structure(top: Table) -> StructureParams:
         radius_of_gyration=bt.array("radius_of_gyration_m", (3,), positive=True),
         mount_x=bt.array("mount_x_m", (None,)),
         mount_k_vertical=bt.float("mount_k_vertical_N_per_m", positive=True),
-        mount_k_shear=bt.float("mount_k_shear_N_per_m", positive=True),
+        mount_k_longitudinal=bt.float("mount_k_longitudinal_N_per_m", positive=True),
+        mount_k_lateral=bt.float("mount_k_lateral_N_per_m", positive=True),
     )
     for xm in body.mount_x:
         if not (x_rear - 1e-9 <= xm <= x_front + 1e-9):

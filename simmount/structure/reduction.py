@@ -129,3 +129,18 @@ def reduce_structure(fe: StructureModel, n_modes: int = 24, correction: str = "n
     # Ritz vectors below the N-th frequency are the kept modes again (to round-off)
     names_r = names + [f"residual {i + 1}" for i in range(fr.size - n_modes)]
     return foundation_from_shapes(fe, fr, psi, names_r)
+
+
+def n_modes_below(fe: StructureModel, freq_hz: float, n_max: int = 400) -> int:
+    """Number of structure modes below ``freq_hz`` [Hz] (at least 1, at most ``n_max``).
+
+    Forced response with the residual correction is accurate (< 1 %) when the kept
+    modes span the excitation band with margin: ``n_modes_below(fe, 1.25 * f_max)``
+    (the default structure, 600–6000 rpm: 43 modes + 9 residual vectors, < 0.1 %).
+    """
+    n = 24
+    while True:
+        f, _ = lowest_modes(fe.k, fe.m, min(n, n_max, fe.n_dof))
+        if f[-1] > freq_hz or n >= n_max or n >= fe.n_dof:
+            return max(1, int(np.sum(f < freq_hz)))
+        n *= 2

@@ -87,3 +87,23 @@ def format_table2(rows: list, title: str = "Table 2: coupled modes, modal coupli
     k = int(np.argmax(np.abs(e)))
     lines.append(f"largest |error| {abs(e[k]):.3f} % at mode {rows[k]['mode']} (paper: -2.53 % at mode 13)")
     return "\n".join(lines)
+
+
+def fig4_data(fe: StructureModel, system: MountSystem, freq_hz, mount: str = "mount2", n_modes: int = 24) -> dict:
+    """Force transmissibility through ``mount`` for a unit vertical force at the E/T CG (paper Fig. 4).
+
+    Returns
+    -------
+    dict with ``freq_hz``, ``modal`` (Eq. 11 with ``n_modes`` structure modes),
+    ``residual`` (the same + residual-flexibility correction) and ``full`` (full
+    FE model), each ndarray, shape (S,) [-]; modal damping ζ =
+    ``system.modal_damping_ratio`` on the coupled modes of each model.
+    """
+    from ..response import force_transmissibility
+
+    freq_hz = np.asarray(freq_hz, float)
+    i = system.mount_names.index(mount)
+    modal = force_transmissibility(system.with_foundation(reduce_structure(fe, n_modes)), freq_hz)[i]
+    resid = force_transmissibility(system.with_foundation(reduce_structure(fe, n_modes, "residual")), freq_hz)[i]
+    full = full_model(fe, system).force_transmissibility(freq_hz, mount)
+    return dict(freq_hz=freq_hz, modal=modal, residual=resid, full=full)
