@@ -72,6 +72,7 @@ def solve_ivp_run(system, unbalance, settings, t_eval, x0, v0, method, rtol):
         return a @ s + b * force_history(unbalance, prof, t)[0]
 
     t0 = time.perf_counter()
+    c0 = time.process_time()
     sol = scipy.integrate.solve_ivp(
         rhs,
         (0, t_eval[-1]),
@@ -82,6 +83,7 @@ def solve_ivp_run(system, unbalance, settings, t_eval, x0, v0, method, rtol):
         atol=rtol * 1e-6,
     )
     wall = time.perf_counter() - t0
+    solve_ivp_run.cpu_s = time.process_time() - c0
     return wall, sol.y[:n], sol.y[n:], sol.nfev
 
 
@@ -112,11 +114,13 @@ def main(argv=None):
 
     import_rerun_s = time.perf_counter() - t0
     # interleaved, so that the machine's changing load hits both alike
-    walls, walls_rec, walls_int = [], [], []
+    walls, walls_rec, walls_int, cpus = [], [], [], []
     rep = None
     with tempfile.TemporaryDirectory() as d:
         for k in range(args.repeat):
+            c0 = time.process_time()
             r = run(system, unbalance, settings, record=False)
+            cpus.append(time.process_time() - c0)
             walls.append(r.wall_s)
             walls_int.append(r.integration_wall_s)
             rep = r
@@ -137,13 +141,14 @@ def main(argv=None):
             wall, x, v, nfev = solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, method, rtol)
             err = envelope_error(h, mount_forces(mats, x, v, st.damping), f_ref)
             if err <= TARGET:
-                ws = [wall] + [
-                    solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, method, rtol)[0]
-                    for _ in range(args.repeat - 1)
-                ]
+                ws, cs = [wall], [solve_ivp_run.cpu_s]
+                for _ in range(args.repeat - 1):
+                    ws.append(solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, method, rtol)[0])
+                    cs.append(solve_ivp_run.cpu_s)
                 ivp[method] = {
                     "rtol": rtol,
                     "wall_s": statistics.median(ws),
+                    "cpu_s": statistics.median(cs),
                     "envelope_err": err,
                     "nfev": nfev,
                 }
@@ -154,6 +159,7 @@ def main(argv=None):
     w = statistics.median(walls)
     wi = statistics.median(walls_int)
     wr = statistics.median(walls_rec)
+    best_cpu = min((v["cpu_s"] for v in ivp.values() if v.get("cpu_s")), default=None)
     best_ivp = (
         min(v["wall_s"] for v in ivp.values() if v["wall_s"])
         if any(v["wall_s"] for v in ivp.values())
@@ -168,6 +174,7 @@ def main(argv=None):
         "exudyn_wall_s": w,
         "exudyn_wall_s_all": walls,
         "exudyn_integration_s": wi,
+        "exudyn_cpu_s": statistics.median(cpus),
         "with_recording_wall_s": wr,
         "recording_overhead": wr / w - 1,
         "rrd_MB": rrd_mb,
@@ -176,6 +183,7 @@ def main(argv=None):
         "envelope_median_ratio": rep.crosscheck.get("envelope_median_ratio"),
         "solve_ivp": ivp,
         "speedup_vs_best_solve_ivp": best_ivp / w if best_ivp else None,
+        "speedup_cpu_vs_best_solve_ivp": best_cpu / statistics.median(cpus) if best_cpu else None,
         "speedup_integration_vs_best_solve_ivp": best_ivp / wi if best_ivp else None,
         "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
@@ -183,7 +191,10 @@ def main(argv=None):
         print(json.dumps(out))
         return
     print(f"case {name}: {st.solver}, h = {st.step():.3g} s, {rep.steps} steps, {h.n_samples} samples")
-    print(f"  Exudyn run (no recording)   median {w:.2f} s   runs {', '.join(f'{x:.2f}' for x in walls)}")
+    print(
+        f"  Exudyn run (no recording)   median {w:.2f} s   runs {', '.join(f'{x:.2f}' for x in walls)}"
+        f"   (process CPU {out['exudyn_cpu_s']:.2f} s)"
+    )
     print(
         f"    of which Exudyn integration {wi:.2f} s (the rest: model build, eigen check, state-space "
         f"reference, order tracking, Eq. 14)"
@@ -198,7 +209,8 @@ def main(argv=None):
             print(
                 f"  solve_ivp {m:7s} rtol {v['rtol']:.0e}: {v['wall_s']:.2f} s  (envelope error "
                 f"{100 * v['envelope_err']:.3f} %, {v['nfev']} rhs calls) → whole Exudyn run {v['wall_s'] / w:.1f}× "
-                f"faster, its integration {v['wall_s'] / wi:.1f}×"
+                f"faster, its integration {v['wall_s'] / wi:.1f}×; CPU {v['cpu_s']:.2f} s → "
+                f"{v['cpu_s'] / out['exudyn_cpu_s']:.1f}× by CPU time"
             )
         else:
             print(f"  solve_ivp {m}: target not reached down to rtol 1e-8")
