@@ -47,7 +47,7 @@ def main() -> None:
     args = ap.parse_args()
     params = read_structure_params(STRUCTURE)
     per_el = model(params, 4).n_dof / 4.0
-    n_big = max(4, int(round(args.dof / per_el)))
+    n_big = max(4, round(args.dof / per_el))
 
     small = model(params, 8)
     t_dense, (f_dense, _) = timed(lambda: lowest_modes(small.k, small.m, args.modes, method="dense"), args.repeats)

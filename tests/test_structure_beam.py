@@ -44,7 +44,7 @@ PLANES = (((2, 4), SEC.e * SEC.i_y), ((1, 5), SEC.e * SEC.i_z))
 def test_simply_supported_bending_closed_form():
     # Blevins Table 8-1, pinned–pinned: f_n = n² π / (2 L²) √(EI/(ρA)).
     n_el = 20
-    nodes, k, m = line_model(n_el)
+    _nodes, k, m = line_model(n_el)
     for dofs, ei in PLANES:
         kp, mp = planar(k, m, dofs, n_el + 1)
         # planar DOFs per node: (w, θ); pin the end translations
@@ -57,7 +57,7 @@ def test_simply_supported_bending_closed_form():
 def test_free_free_bending_closed_form():
     # Blevins Table 8-1, free–free: (βL) = 4.73004, 7.85320, 10.99561; f = (βL)² / (2π L²) √(EI/(ρA)).
     n_el = 24
-    nodes, k, m = line_model(n_el)
+    _nodes, k, m = line_model(n_el)
     f_all, _, _ = modes(k, m, [])
     assert np.all(f_all[:6] < 1e-3 * f_all[6])  # six rigid-body modes of the free 3D beam
     beta = np.array([4.73004, 7.85320, 10.99561])
@@ -73,7 +73,7 @@ def test_free_free_bending_closed_form():
 def test_cantilever_tip_deflection_any_orientation(direction):
     # Gere & Timoshenko: δ = P L³ / (3 E I). Hermite cubics are exact for a
     # point load (the exact deflection is cubic), so the tolerance is round-off.
-    nodes, k, m = line_model(3, direction)
+    nodes, k, _m = line_model(3, direction)
     lam = element_rotation(nodes[0], nodes[-1])
     fixed = np.arange(6)
     free = np.setdiff1d(np.arange(k.shape[0]), fixed)
@@ -92,7 +92,7 @@ def test_axial_and_torsional_modes_fixed_free():
     # c = √(E/ρ) (axial) and √(G J /(ρ I_p)) (torsion); a circular tube has J = I_p.
     tube = BeamSection(area=1.0e-3, i_y=2.0e-6, i_z=2.0e-6, j=4.0e-6)
     n_el = 40
-    nodes, k, m = line_model(n_el, sec=tube)
+    _nodes, k, m = line_model(n_el, sec=tube)
     # clamp node 0; keep only axial (u) and torsion (θx) DOFs to separate the families
     keep_u = np.arange(6, 6 * (n_el + 1), 6)
     keep_t = keep_u + 3
@@ -112,7 +112,7 @@ def test_bending_frequency_converges_at_fourth_order():
     errs = []
     ns = (4, 8, 16)
     for n_el in ns:
-        nodes, k, m = line_model(n_el)
+        _nodes, k, m = line_model(n_el)
         kp, mp = planar(k, m, (1, 5), n_el + 1)
         f, _, _ = modes(kp, mp, [0, 2 * n_el])
         errs.append(abs(f[1] - exact) / exact)

@@ -99,7 +99,7 @@ def test_coupled_frequencies_converge_to_full_model_with_more_modes(setup):
 
 def test_full_model_static_limit_matches_direct_solve(setup):
     # at Ω → 0 the modal sum over all modes is the static solution K⁻¹ f (independent method)
-    fe, system, full = setup
+    fe, _system, full = setup
     f6 = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
     force = full.mount_forces(f6, np.array([1e-6]))[..., 0]
     x = np.linalg.solve(full.k.toarray(), np.concatenate([np.zeros(fe.n_dof), f6]))

@@ -55,7 +55,7 @@ class BeamSection:
         """ρA + nsm [kg/m]."""
         return self.rho * self.area + self.nsm
 
-    def scaled(self, bending_y=1.0, bending_z=1.0, torsion=1.0) -> "BeamSection":
+    def scaled(self, bending_y=1.0, bending_z=1.0, torsion=1.0) -> BeamSection:
         """Copy with i_y, i_z, j multiplied (calibration knobs)."""
         return BeamSection(self.area, self.i_y * bending_y, self.i_z * bending_z, self.j * torsion,
                            self.e, self.g, self.rho, self.nsm)

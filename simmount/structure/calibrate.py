@@ -137,7 +137,7 @@ def evaluate(p: StructureParams, n_search: int = 40) -> tuple:
 
 def residuals(p: StructureParams, rows=None) -> np.ndarray:
     """ln(f_model / f_paper) per Table 1 row, then 0.3 (1 − type similarity) per row."""
-    f, types, match = evaluate(p)
+    f, _types, match = evaluate(p)
     rows = range(len(TABLE1)) if rows is None else rows
     r1, r2 = [], []
     for i in rows:

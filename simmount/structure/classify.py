@@ -126,7 +126,7 @@ def _attribute_to_rotations(comp: np.ndarray, q_sprung: np.ndarray) -> np.ndarra
     at the body CG, which is still a roll mode.
     """
     c = comp.copy()
-    qx, qy, qz, rx, ry, rz = q_sprung
+    qx, qy, _qz, rx, ry, rz = q_sprung
     pairs = (("roll", 1, 3, qy, rx), ("pitch", 0, 4, qx, ry), ("yaw", 1, 5, qy, rz))
     for name, it, ir, qt, qr in pairs:
         if c[it] == 0.0 or abs(qr) < 1e-300:
@@ -185,7 +185,7 @@ def classify_modes(fe: StructureModel, phi: np.ndarray) -> list:
         ke_el = float(el @ (mff @ el))
         s_frame = ke_frame / t
         s_el = ke_el / t
-        shares = dict(body=s_body, frame=s_frame, frame_elastic=s_el, front_axle=s_fa, rear_axle=s_ra)
+        shares = {"body": s_body, "frame": s_frame, "frame_elastic": s_el, "front_axle": s_fa, "rear_axle": s_ra}
         if s_fa + s_ra > 0.5:
             dofs = fe.front_axle_dofs if s_fa >= s_ra else fe.rear_axle_dofs
             comp = ke[dofs, r]

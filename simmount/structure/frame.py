@@ -21,6 +21,7 @@ Response points (the passenger-compartment centre) ride on the rigid body.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -93,7 +94,7 @@ class StructureModel:
     def n_frame_dof(self) -> int:
         return 6 * self.nodes.shape[0]
 
-    def without_ground(self) -> "StructureModel":
+    def without_ground(self) -> StructureModel:
         """Copy with the tyres removed: a free–free structure (six rigid-body modes)."""
         z = sp.csr_matrix(self.k_ground.shape)
         return replace(self, k=(self.k - self.k_ground).tocsr(), k_ground=z)
@@ -189,7 +190,7 @@ def build_structure(params: StructureParams, attach_points: dict, response_point
     xs = _stations(params, att_pts)
     # rail x grid: each station interval split into ne elements
     grid = [xs[0]]
-    for a, b in zip(xs[:-1], xs[1:]):
+    for a, b in itertools.pairwise(xs):
         grid.extend(a + (b - a) * np.arange(1, ne + 1) / ne)
     grid = np.array(grid)
     nr = grid.size
@@ -226,7 +227,7 @@ def build_structure(params: StructureParams, attach_points: dict, response_point
         ids = [left[i], *range(n_nodes, n_nodes + ys.size), right[i]]
         nodes.append(inner)
         n_nodes += ys.size
-        for a, b in zip(ids[:-1], ids[1:]):
+        for a, b in itertools.pairwise(ids):
             elements.append((a, b))
             groups.append("cross_member")
             sections.append(sec)

@@ -155,7 +155,7 @@ class StructureParams:
     damping_ratio: float = 0.003
     source: str = "<built-in>"
 
-    def with_elements_per_member(self, n: int) -> "StructureParams":
+    def with_elements_per_member(self, n: int) -> StructureParams:
         """Copy with a different mesh density (convergence, benchmarks)."""
         return replace(self, frame=replace(self.frame, elements_per_member=int(n)))
 

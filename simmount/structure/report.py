@@ -36,8 +36,8 @@ def table1_rows(fe: StructureModel, n_search: int = 40) -> list:
     rows = []
     for i, j, s in match_table1(f, types):
         num, name, fp = TABLE1[i]
-        rows.append(dict(mode=num, paper_name=name, paper_hz=fp, model_mode=j + 1, model_hz=float(f[j]),
-                         error_pct=100.0 * (f[j] - fp) / fp, model_type=types[j].label, type_match=s))
+        rows.append({"mode": num, "paper_name": name, "paper_hz": fp, "model_mode": j + 1, "model_hz": float(f[j]),
+                         "error_pct": 100.0 * (f[j] - fp) / fp, "model_type": types[j].label, "type_match": s})
     return rows
 
 
@@ -60,15 +60,15 @@ def table2_rows(fe: StructureModel, system: MountSystem, n: int = 30, n_modes: i
     ff = full_model(fe, system).coupled_freq_hz(n)
     fm = cm.freq_hz[:n]
     err = coupling_error_pct(fm, ff)
-    return [dict(mode=i + 1, modal_hz=float(fm[i]), full_hz=float(ff[i]), error_pct=float(err[i]),
-                 label=cm.labels[i]) for i in range(n)]
+    return [{"mode": i + 1, "modal_hz": float(fm[i]), "full_hz": float(ff[i]), "error_pct": float(err[i]),
+                 "label": cm.labels[i]} for i in range(n)]
 
 
 def format_table1(rows: list) -> str:
     """Plain-text Table 1 comparison."""
     lines = ["Table 1: structure modes, paper (NASTRAN) vs built-in model",
-             f"{'paper':>5} {'mode shape (paper)':<34} {'paper Hz':>9} {'model':>5} {'model Hz':>9} "
-             f"{'err %':>7}  model type (classifier)"]
+             (f"{'paper':>5} {'mode shape (paper)':<34} {'paper Hz':>9} {'model':>5} {'model Hz':>9} "
+             f"{'err %':>7}  model type (classifier)")]
     for r in rows:
         flag = "" if r["type_match"] == 1.0 else ("  [partial type match]" if r["type_match"] > 0 else "  [no type match]")
         lines.append(f"{r['mode']:>5} {r['paper_name']:<34} {r['paper_hz']:>9.2f} {r['model_mode']:>5} "
@@ -106,4 +106,4 @@ def fig4_data(fe: StructureModel, system: MountSystem, freq_hz, mount: str = "mo
     modal = force_transmissibility(system.with_foundation(reduce_structure(fe, n_modes)), freq_hz)[i]
     resid = force_transmissibility(system.with_foundation(reduce_structure(fe, n_modes, "residual")), freq_hz)[i]
     full = full_model(fe, system).force_transmissibility(freq_hz, mount)
-    return dict(freq_hz=freq_hz, modal=modal, residual=resid, full=full)
+    return {"freq_hz": freq_hz, "modal": modal, "residual": resid, "full": full}
