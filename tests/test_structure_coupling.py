@@ -113,7 +113,6 @@ def _mag(f):
     return np.sqrt(np.sum(np.abs(f) ** 2, axis=1))
 
 
-@pytest.mark.slow
 def test_forced_response_residual_within_1_percent(setup):
     # 2nd-order unbalance over 600–6000 rpm (the paper's Figs. 5–10 range, 20–200 Hz);
     # the target: transmitted forces within 1 % of the full model. The static
