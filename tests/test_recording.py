@@ -89,7 +89,7 @@ def test_divergence_finalises_incomplete_file(tmp_path, monkeypatch):
         out = orig(self, first)
         calls["n"] += 1
         if calls["n"] == 2:
-            out["force_vec"][:, :, :, -1] = np.nan
+            out["force"][:, :, -1] = np.nan
         return out
 
     monkeypatch.setattr(ex.ChunkSolver, "read", bad_read)

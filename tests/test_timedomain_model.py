@@ -136,3 +136,27 @@ def test_equation_accelerations_equal_exudyn_accelerations(damping):
     a, b = out["equation"]["z_f_tt"], out["exudyn"]["z_f_tt"]
     assert np.abs(b).max() > 0
     np.testing.assert_allclose(a, b, atol=1e-9 * np.abs(b).max())
+
+
+def test_rotation_parametrisation_does_not_matter(monkeypatch):
+    """The Lie-group rotation-vector engine node (used) and Tait–Bryan angles give the same
+    mount-force history: within 5e-4 of the peak (the explicit Lie-group update converges
+    to ~1.4e-4 only, measured; Tait–Bryan to 1e-9; both 10× inside the 0.5 % checks).
+    On the Tait–Bryan model Exudyn's own ComputeODE2Eigenvalues agrees with
+    `linearised_frequencies` (1e-6), the linearisation the run's eigen check uses."""
+    from simmount.timedomain.speed_profile import SpeedProfile
+
+    system = make_system()
+    prof = SpeedProfile.linear(2000, 5000, 0.3)
+    forces = {}
+    for node in ("NodeRigidBodyRotVecLG", "NodeRigidBodyRxyz"):
+        monkeypatch.setattr(ex, "ENGINE_NODE", node)
+        model = ex.build_model(system, UNBALANCE, prof, "physical")
+        if node == "NodeRigidBodyRxyz":
+            own = np.sort(np.sqrt(np.abs(model.mbs.ComputeODE2Eigenvalues()[0])) / (2 * np.pi))
+            np.testing.assert_allclose(ex.linearised_frequencies(model), own, rtol=1e-6)
+        cs = ex.ChunkSolver(model, "rk67", 2.5e-4, 1)
+        cs.solve(0.3)
+        forces[node] = cs.read()["force"]
+    a, b = forces.values()
+    np.testing.assert_allclose(a, b, atol=5e-4 * np.abs(b).max())

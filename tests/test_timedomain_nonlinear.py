@@ -39,24 +39,43 @@ def test_law_is_c1():
         assert s1 == pytest.approx(s0, abs=1e6 * 1e-4 + 1.0)
 
 
-def test_symbolic_law_equals_numpy_law():
-    """The symbolic springForceUserFunction Exudyn runs = the numpy reference, to round-off."""
+@pytest.mark.parametrize("with_stops", [False, True])
+def test_symbolic_mount_law_equals_numpy_law(with_stops):
+    """The symbolic Cartesian-connector law Exudyn runs equals the numpy reference
+    f = R [k δ + c δ̇ + stop(δ)] with δ = Rᵀu, δ̇ = Rᵀv (and K u + C v, Eq. 3, without
+    stops), to round-off, inside and beyond the gaps."""
     exu = pytest.importorskip("exudyn")
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
-    from simmount.timedomain.nonlinear import symbolic_spring_force
+    from simmount.model import Mount, axis_angle_rotation
+    from simmount.timedomain.nonlinear import symbolic_mount_force
 
+    m = Mount(
+        "m",
+        np.zeros(3),
+        axis_angle_rotation([1, 0.3, 0], 0.6),
+        np.array([5e4, 6e4, 2.4e5]),
+        np.array([40.0, 50.0, 190.0]),
+        "m",
+    )
+    stops = (None, None, STOP) if with_stops else None
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     uf = CreateSymbolicUserFunction(
         mbs,
-        symbolic_spring_force(STOP, exu.symbolic),
+        symbolic_mount_force(m, True, stops, exu.symbolic),
         "springForceUserFunction",
-        itemTypeName="ObjectConnectorSpringDamper",
+        itemTypeName="ObjectConnectorCartesianSpringDamper",
     )
-    for d in (-5e-4, -2.1e-4, -1e-4, 0.0, 1.05e-4, 1.3e-4, 7e-4):
-        got = uf.Evaluate(mbs, 0.0, 0, d, 0.01, 2e5, 50.0, 0.0)
-        assert got == pytest.approx(float(STOP.force(d, 0.01, 2e5, 50.0)), rel=1e-12, abs=1e-12)
+    rng = np.random.default_rng(0)
+    for scale in (1e-5, 1.5e-4, 1e-3):
+        u, v = rng.normal(0, scale, 3), rng.normal(0, 100 * scale, 3)
+        got = np.array(uf.Evaluate(mbs, 0.0, 0, list(u), list(v), [0, 0, 0], [0, 0, 0], [0, 0, 0]))
+        d, dd = m.rotation.T @ u, m.rotation.T @ v
+        f_loc = m.stiffness * d + m.damping * dd
+        if with_stops:
+            f_loc[2] += STOP.extra_force(d[2])
+        np.testing.assert_allclose(got, m.rotation @ f_loc, rtol=1e-12, atol=1e-12 * np.abs(f_loc).max())
 
 
 def test_parse_nonlinear():

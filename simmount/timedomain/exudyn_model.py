@@ -4,16 +4,16 @@ Built from the same `MountSystem` and `assemble()` matrices as the
 frequency-domain core, never from re-derived inputs:
 
 * engine: one ``ObjectRigidBody`` (mass, full inertia tensor about the CG) on a
-  rotation-vector Lie-group node (Tait–Bryan angles when user functions are present,
-  see `ENGINE_NODE_LINEAR`); at zero rotation its rotation coordinates are θ_cg of
-  Eq. (5) to first order;
-* mounts: three scalar ``ObjectConnectorSpringDamper`` per mount, one along each
-  principal axis p, q, r (reference length ``SPRING_LENGTH_M``, no preload). The
-  engine-side marker sits at ``offset + L·n``, the foundation-side marker at the
-  mount point, so the spring's extension is n·(x_m − x_mc) to first order and its
-  linearisation is exactly k n nᵀ per axis, i.e. R diag(k) Rᵀ of Eq. (3). Without
-  user functions they run entirely in C++; nonlinear mounts use a symbolic
-  ``springForceUserFunction`` (see `nonlinear`);
+  rotation-vector Lie-group node (`ENGINE_NODE`); at zero rotation its rotation
+  coordinates are θ_cg of Eq. (5);
+* mounts: one ``ObjectConnectorCartesianSpringDamper`` per mount between the mount
+  point on the engine and on the foundation, with a symbolic spring-force user
+  function f = K u + C v, K = R diag(k) Rᵀ (Eq. 3) and C = R diag(c) Rᵀ in vehicle
+  axes, u = x_m − x_mc — exactly linear in the relative displacement, the rigid-body
+  kinematics exact; with a ``nonlinear`` table the law acts per principal axis,
+  f = R [k δ + c δ̇ + stop(δ)], δ = Rᵀu (`nonlinear.symbolic_mount_force`). (Three
+  scalar spring-dampers per mount along p, q, r need no user function but cost
+  ~2.5× as much per step, measured.);
 * foundation: one ``ObjectGenericODE2`` over one ``NodePoint`` per mount point plus a
   ``NodeGenericODE2``, with the exact change of coordinates q_c = T [u_b; η],
   T = [pinv(Φ_b), null(Φ_b)] (Φ_b: mode-shape rows of the mount points), so that
@@ -52,9 +52,6 @@ from .speed_profile import SpeedProfile
 
 esym = exu.symbolic
 
-SPRING_LENGTH_M = 1.0
-"""Reference length of the scalar mount springs [m]. The springs' geometric
-nonlinearity is O(|u_⊥|²/L) and O(L θ²): ~1e-9 m for the μm–0.1 mm motions here."""
 
 SOLVERS = {
     "rk44": exu.DynamicSolverType.RK44,
@@ -63,14 +60,12 @@ SOLVERS = {
     "trapezoidal": exu.DynamicSolverType.TrapezoidalIndex2,
 }
 EXPLICIT = ("rk44", "rk67")
-# Engine node: the Lie-group rotation-vector node is ~40 % faster with the explicit
-# schemes than Tait–Bryan angles (measured here). But in Exudyn 1.13.6 the numerical
-# Jacobian that ComputeODE2Eigenvalues falls back to when any user function is present
-# is wrong with the Lie-group node (eigenfrequencies off by 2–14 %; time histories
-# agree with the Tait–Bryan model to 1e-6), so models with nonlinear (user-function)
-# mounts use Tait–Bryan angles, whose linearisation matches the core to ~1e-7.
-ENGINE_NODE_LINEAR = "NodeRigidBodyRotVecLG"
-ENGINE_NODE_USER_FUNCTIONS = "NodeRigidBodyRxyz"
+# Engine node: the Lie-group rotation-vector node is ~40 % cheaper per explicit step
+# than Tait–Bryan angles here (a constant mass matrix). Its explicit Lie-group update
+# converges to ~1e-4 of the mount-force peak only (Tait–Bryan: 1e-9, measured), far
+# inside the 0.5 % tolerances. Exudyn 1.13.6's ComputeODE2Eigenvalues is wrong for
+# this node when user functions are present, hence `linearised_matrices`.
+ENGINE_NODE = "NodeRigidBodyRotVecLG"
 
 
 def version() -> str:
@@ -103,6 +98,8 @@ class ExudynModel:
     keep_alive: list = field(default_factory=list)
     accelerations: str = "equation"
     foundation_rows: dict | None = None
+    load: object = None
+    load_function: object = None
 
     @property
     def n_coords(self) -> int:
@@ -182,11 +179,7 @@ def build_model(
     e = system.engine
     inertia = RigidBodyInertia(mass=e.mass, inertiaTensor=e.inertia, com=[0, 0, 0], inertiaTensorAtCOM=True)
     nonlinear = nonlinear or {}
-    has_uf = any(
-        nl.axes[a] is not None for m in system.mounts if (nl := nonlinear.get(m.name)) for a in range(3)
-    )
-    node_type = ENGINE_NODE_USER_FUNCTIONS if has_uf else ENGINE_NODE_LINEAR
-    n_eng = mbs.AddNode(getattr(eii, node_type)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
+    n_eng = mbs.AddNode(getattr(eii, ENGINE_NODE)(referenceCoordinates=list(e.cg) + [0, 0, 0]))
     o_eng = mbs.AddObject(
         eii.ObjectRigidBody(
             mass=e.mass, inertia=inertia.GetInertia6D(), centerOfMass=[0, 0, 0], nodeNumber=n_eng
@@ -266,7 +259,8 @@ def build_model(
         mbs.AddObject(eii.ObjectGenericODE2(**kwargs))
 
     # mounts ----------------------------------------------------------------
-    L = SPRING_LENGTH_M
+    from .nonlinear import symbolic_mount_force
+
     connectors = []
     for i, m in enumerate(system.mounts):
         if n > 0:
@@ -275,28 +269,22 @@ def build_model(
             m_found = mbs.AddMarker(
                 eii.MarkerBodyPosition(bodyNumber=o_ground, localPosition=list(e.cg + m.offset))
             )
-        row = []
-        for a in range(3):
-            axis = m.rotation[:, a]
-            m_eng = mbs.AddMarker(
-                eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=list(m.offset + L * axis))
+        m_eng = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=o_eng, localPosition=list(m.offset)))
+        oc = mbs.AddObject(
+            eii.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[m_found, m_eng], stiffness=[0.0, 0.0, 0.0]
             )
-            d = float(m.damping[a]) if damping == "physical" else 0.0
-            kw = dict(
-                markerNumbers=[m_found, m_eng], referenceLength=L, stiffness=float(m.stiffness[a]), damping=d
-            )
-            oc = mbs.AddObject(eii.ObjectConnectorSpringDamper(**kw))
-            nl = nonlinear.get(m.name)
-            if nl is not None and nl.axes[a] is not None:
-                from .nonlinear import symbolic_spring_force
-
-                uf = CreateSymbolicUserFunction(
-                    mbs, symbolic_spring_force(nl.axes[a], esym), "springForceUserFunction", oc
-                )
-                keep.append(uf)
-                mbs.SetObjectParameter(oc, "springForceUserFunction", uf)
-            row.append(oc)
-        connectors.append(row)
+        )
+        nl = nonlinear.get(m.name)
+        uf = CreateSymbolicUserFunction(
+            mbs,
+            symbolic_mount_force(m, damping == "physical", nl.axes if nl is not None else None, esym),
+            "springForceUserFunction",
+            oc,
+        )
+        keep.append(uf)
+        mbs.SetObjectParameter(oc, "springForceUserFunction", uf)
+        connectors.append(oc)
 
     # forcing (Eqs. 12–13) ----------------------------------------------------
     m_load = mbs.AddMarker(
@@ -308,9 +296,9 @@ def build_model(
         return [0.0, 0.0, fz(t)]
 
     lo = mbs.AddLoad(eii.LoadForceVector(markerNumber=m_load, loadVector=[0, 0, 0]))
-    uf = CreateSymbolicUserFunction(mbs, load_uf, "loadVectorUserFunction", lo)
-    keep.append(uf)
-    mbs.SetLoadParameter(lo, "loadVectorUserFunction", uf)
+    uf_load = CreateSymbolicUserFunction(mbs, load_uf, "loadVectorUserFunction", lo)
+    keep.append(uf_load)
+    mbs.SetLoadParameter(lo, "loadVectorUserFunction", uf_load)
 
     # sensors ---------------------------------------------------------------
     OVT = exu.OutputVariableType
@@ -326,29 +314,23 @@ def build_model(
             )
         ),
         "force": [
-            [
-                mbs.AddSensor(
-                    eii.SensorObject(
-                        objectNumber=oc, outputVariableType=OVT.Force, storeInternal=True, writeToFile=False
-                    )
+            mbs.AddSensor(
+                eii.SensorObject(
+                    objectNumber=oc, outputVariableType=OVT.Force, storeInternal=True, writeToFile=False
                 )
-                for oc in row
-            ]
-            for row in connectors
+            )
+            for oc in connectors
         ],
-        "dist": [
-            [
-                mbs.AddSensor(
-                    eii.SensorObject(
-                        objectNumber=oc,
-                        outputVariableType=OVT.Distance,
-                        storeInternal=True,
-                        writeToFile=False,
-                    )
+        "defl": [
+            mbs.AddSensor(
+                eii.SensorObject(
+                    objectNumber=oc,
+                    outputVariableType=OVT.Displacement,
+                    storeInternal=True,
+                    writeToFile=False,
                 )
-                for oc in row
-            ]
-            for row in connectors
+            )
+            for oc in connectors
         ],
         "found": [],
         "found_acc": [],
@@ -405,13 +387,66 @@ def build_model(
             "k": big_k[6:, 6:],
             "d": None if dz is None else dz[6:, :],
         }
-    return ExudynModel(mbs, sc, system, damping, g, tf, connectors, sens, keep, accelerations, fd)
+    return ExudynModel(
+        mbs, sc, system, damping, g, tf, connectors, sens, keep, accelerations, fd, lo, uf_load
+    )
+
+
+def linearised_matrices(model: ExudynModel, eps: float = 1e-7):
+    """Mass and stiffness matrices of the Exudyn model linearised at rest, in Exudyn coordinates.
+
+    M from Exudyn's mass matrix; K = −∂f/∂q by central differences of Exudyn's own
+    ODE2 right-hand side (static solver), with the engine load switched off (the core's
+    load does not depend on the configuration). Not `ComputeODE2Eigenvalues`: in
+    Exudyn 1.13.6 its Jacobian is wrong for the Lie-group rotation-vector node when user
+    functions are present (eigenfrequencies off by up to 97 %), while the histories are
+    right (they agree with a Tait–Bryan model to 1e-6, tested). The perturbation of the
+    rotation-vector coordinates at zero rotation is the exact parametrisation there.
+
+    Returns
+    -------
+    m, k : ndarray, shape (n_coords, n_coords)
+    """
+    mbs = model.mbs
+    ss = exu.SimulationSettings()
+    ss.solution.file.write = False
+    ss.staticSolver.verboseMode = 0
+    solver = exu.MainSolverStatic()
+    cur = exu.ConfigurationType.Current
+    q0 = np.array(mbs.systemData.GetODE2Coordinates(configuration=cur))
+    v0 = np.array(mbs.systemData.GetODE2Coordinates_t(configuration=cur))
+    mbs.SetLoadParameter(model.load, "loadVectorUserFunction", 0)
+    try:
+        solver.InitializeSolver(mbs, ss)
+        solver.ComputeMassMatrix(mbs)
+        m = np.array(solver.GetSystemMassMatrix())
+        n = q0.size
+        mbs.systemData.SetODE2Coordinates_t(list(np.zeros(n)), configuration=cur)
+        k = np.zeros((n, n))
+        for j in range(n):
+            r = []
+            for sgn in (1.0, -1.0):
+                q = q0.copy()
+                q[j] += sgn * eps
+                mbs.systemData.SetODE2Coordinates(list(q), configuration=cur)
+                solver.ComputeODE2RHS(mbs)
+                r.append(np.array(solver.GetSystemResidual())[:n])
+            k[:, j] = -(r[0] - r[1]) / (2 * eps)
+        with contextlib.redirect_stdout(io.StringIO()):  # "terminated unsuccessfully": no solve was asked for
+            solver.FinalizeSolver(mbs, ss)
+    finally:
+        mbs.systemData.SetODE2Coordinates(list(q0), configuration=cur)
+        mbs.systemData.SetODE2Coordinates_t(list(v0), configuration=cur)
+        mbs.SetLoadParameter(model.load, "loadVectorUserFunction", model.load_function)
+    return m, k
 
 
 def linearised_frequencies(model: ExudynModel) -> np.ndarray:
-    """Undamped eigenfrequencies of the Exudyn model linearised at its initial state [Hz], ascending."""
-    values = model.mbs.ComputeODE2Eigenvalues()[0]
-    return np.sort(np.sqrt(np.abs(np.asarray(values))) / (2 * np.pi))
+    """Undamped eigenfrequencies of the Exudyn model linearised at rest [Hz], ascending
+    (see `linearised_matrices`)."""
+    m, k = linearised_matrices(model)
+    lam = scipy.linalg.eigvals(k, m)
+    return np.sort(np.sqrt(np.abs(lam.real)) / (2 * np.pi))
 
 
 def set_initial_state(model: ExudynModel, x0: np.ndarray, v0: np.ndarray) -> None:
@@ -497,9 +532,9 @@ class ChunkSolver:
         fr = self.model.foundation_rows
         zf = out["z_f"]
         zf_t = np.vstack([get(i)[:, 1:].T for i in self.model.sensors["found_vel"]])
-        nm = out["force_vec"].shape[0]
+        nm = out["force"].shape[0]
         f_ext = np.zeros_like(zf)
-        f_ext[: 3 * nm] = out["force_vec"].sum(axis=1).reshape(3 * nm, -1)  # force on each interface node
+        f_ext[: 3 * nm] = out["force"].reshape(3 * nm, -1)  # force on each interface node
         # einsum, not BLAS: a threaded OpenBLAS gemm here spins its worker threads,
         # which then steal the (shared, 2-core) CPU from the next Exudyn chunk
         mv = lambda a, b: np.einsum("ij,js->is", a, b)
@@ -519,8 +554,8 @@ class ChunkSolver:
 
         Returns
         -------
-        dict with ``time_s`` (S,), ``engine`` (6, S), ``force_vec`` (n_mounts, 3 axes, 3, S)
-        [N, on the foundation, global], ``deflection_local`` (n_mounts, 3, S) [m],
+        dict with ``time_s`` (S,), ``engine`` (6, S), ``force`` (n_mounts, 3, S) [N, on the
+        foundation, global], ``deflection`` (n_mounts, 3, S) x_m − x_mc [m, global],
         ``z_f``, ``z_f_tt`` (n, S) foundation coordinates [u_b; η] and accelerations.
         """
         mbs = self.model.mbs
@@ -534,10 +569,8 @@ class ChunkSolver:
         d = get(s["eng_disp"])
         out = {"time_s": d[:, 0].copy()}
         out["engine"] = np.vstack([d[:, 1:4].T, get(s["eng_rot"])[:, 1:4].T])
-        out["force_vec"] = np.array([[get(i)[:, 1:4].T for i in row] for row in s["force"]])
-        out["deflection_local"] = np.array(
-            [[get(i)[:, 1] - SPRING_LENGTH_M for i in row] for row in s["dist"]]
-        )
+        out["force"] = np.array([get(i)[:, 1:4].T for i in s["force"]])
+        out["deflection"] = np.array([get(i)[:, 1:4].T for i in s["defl"]])
         if s["found"]:
             out["z_f"] = np.vstack([get(i)[:, 1:].T for i in s["found"]])
             if self.model.accelerations == "exudyn":

@@ -112,23 +112,66 @@ def parse_nonlinear(table: Table) -> MountNonlinearity:
     return MountNonlinearity(tuple(axes))
 
 
-def symbolic_spring_force(stop: AxisStop, esym):
-    """A ``springForceUserFunction`` for ``ObjectConnectorSpringDamper`` written with
-    ``exudyn.symbolic`` operations (`esym` is passed in: this module does not import
-    exudyn). Argument names are exactly those Exudyn's converter expects."""
-    gp, gn, ks, w = stop.gap_pos_m, stop.gap_neg_m, stop.stop_stiffness_N_m, stop.smoothing_m
+def symbolic_mount_force(mount, with_damping: bool, stops, esym):
+    """A ``springForceUserFunction`` for ``ObjectConnectorCartesianSpringDamper`` (u, v:
+    engine side minus foundation side, global) returning the force on the foundation.
 
-    zero = esym.Real(0.0)  # IfThenElse wants symbolic operands, not Python floats
+    Linear mount (``stops`` None): f = K u + C v with K = R diag(k) Rᵀ and C = R diag(c) Rᵀ
+    from the `Mount` (Eq. 3; C = 0 unless ``with_damping``). With stops: δ = Rᵀ u,
+    δ̇ = Rᵀ v, f = R [k_a δ_a + c_a δ̇_a + stop_a(δ_a)]_a (module docstring). Written
+    with ``exudyn.symbolic`` (`esym`, passed in: this module does not import exudyn).
+    """
+    r = np.asarray(mount.rotation, float)
+    kd = np.asarray(mount.stiffness, float)
+    cd = np.asarray(mount.damping, float) if with_damping else np.zeros(3)
+    zero = esym.Real(0.0)
+
+    def dot(row, x):
+        terms = [float(row[j]) * x[j] for j in range(3) if row[j] != 0.0]
+        out = terms[0] if terms else zero
+        for t_ in terms[1:]:
+            out = out + t_
+        return out
+
+    if stops is None or all(s_ is None for s_ in stops):
+        kg = (r * kd) @ r.T
+        cg = (r * cd) @ r.T
+
+        def springForce(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+            if with_damping:
+                return [dot(kg[i], displacement) + dot(cg[i], velocity) for i in range(3)]
+            return [dot(kg[i], displacement) for i in range(3)]
+
+        return springForce
+
+    ramps = [None if s_ is None else _symbolic_extra(s_, esym) for s_ in stops]
+
+    def springForce(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        f_loc = []
+        for a in range(3):
+            d = dot(r[:, a], displacement)
+            fa = float(kd[a]) * d
+            if cd[a] != 0.0:
+                fa = fa + float(cd[a]) * dot(r[:, a], velocity)
+            if ramps[a] is not None:
+                fa = fa + ramps[a](d)
+            f_loc.append(fa)
+        return [dot(r[i], f_loc) for i in range(3)]
+
+    return springForce
+
+
+def _symbolic_extra(stop: AxisStop, esym):
+    """k_s [ρ(δ − g₊) − ρ(−δ − g₋)] as a function of a symbolic δ."""
+    gp, gn, ks, w = stop.gap_pos_m, stop.gap_neg_m, stop.stop_stiffness_N_m, stop.smoothing_m
+    zero = esym.Real(0.0)
 
     def ramp(x):
         if w <= 0:
             return esym.IfThenElse(x > 0.0, x, zero)
         return esym.IfThenElse(x <= 0.0, zero, esym.IfThenElse(x < w, x * x * (0.5 / w), x - 0.5 * w))
 
-    def springForce(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
-        return stiffness * deltaL + damping * deltaL_t + ks * (ramp(deltaL - gp) - ramp(-deltaL - gn))
-
-    return springForce
+    return lambda d: ks * (ramp(d - gp) - ramp(-d - gn))
 
 
 def parse_mount_extras(mount_extras: dict, mount_names) -> dict:

@@ -81,11 +81,10 @@ class TimeHistory:
 def _history_from_chunk(system: MountSystem, model, profile: SpeedProfile, unbalance: Unbalance, raw: dict):
     t = raw["time_s"]
     rot = np.array([m.rotation for m in system.mounts])  # (nm, 3, 3)
-    fv = raw["force_vec"]  # (nm, axis, 3, S)
-    f_glob = fv.sum(axis=1)
-    f_loc = np.einsum("mja,majs->mas", rot, fv)  # n_a · F_a
-    d_loc = raw["deflection_local"]
-    d_glob = np.einsum("mia,mas->mis", rot, d_loc)
+    f_glob = raw["force"]  # (nm, 3, S)
+    d_glob = raw["deflection"]
+    f_loc = np.einsum("mia,mis->mas", rot, f_glob)  # components along p, q, r
+    d_loc = np.einsum("mia,mis->mas", rot, d_glob)
     n = system.foundation.n_modes
     if n:
         # einsum, not BLAS gemm: see exudyn_model.ChunkSolver._foundation_acceleration
