@@ -36,15 +36,22 @@ def test_initial_design_is_feasible(scenario):
 
 
 @pytest.mark.slow
-def test_case_ordering_and_feasibility(results):
-    # Paper Table 5 / §V: case 1 < case 2 < case 3 in reduction of |RZ|max (8.6, 26.9, 30.7 %).
-    red = {c: r.reduction_pct for c, (_, r) in results.items()}
-    assert all(r.feasible for _, r in results.values())
-    assert red[1] < red[2] <= red[3] + 1e-6, red
+def test_nelder_mead_cases_feasible_within_bounds(results):
     for p, r in results.values():
-        lo, hi = p.space.lower, p.space.upper
+        assert r.feasible and r.reduction_pct > 0
         x = np.array([r.final[k] for k in p.space.names])
-        assert np.all(x >= lo) and np.all(x <= hi)  # bounds never left
+        assert np.all(x >= p.space.lower) and np.all(x <= p.space.upper)  # bounds never left
+
+
+@pytest.mark.slow
+def test_case_ordering_with_the_global_method(scenario):
+    # Paper Table 5 / §V: case 1 < case 2 < case 3 in the reduction of |RZ|max (8.6, 26.9, 30.7 %).
+    # A property of the true optima: case 1's optimum is a feasible design for case 2, and case 3
+    # adds a variable to case 2; so the check uses the global search (DE + polish), not Nelder–Mead,
+    # which can stop at a poorer local minimum (as it does for case 2 here: docs/optimize.md).
+    red = {c: run_case(scenario, c, "global")[1] for c in (1, 2, 3)}
+    assert all(r.feasible for r in red.values())
+    assert red[1].reduction_pct < red[2].reduction_pct < red[3].reduction_pct, {c: r.reduction_pct for c, r in red.items()}
 
 
 @pytest.mark.slow
@@ -64,7 +71,9 @@ def test_optimal_scenario_round_trip(tmp_path, scenario, results):
     path = tmp_path / "opt.toml"
     path.write_text(dumps(d))
     sc2 = load_scenario(path)
-    fb = [k for k, n in enumerate(sc2.system.foundation.mode_names) if n.startswith("Front bending")][0]
+    from simmount.optimize.cases import problem_mode_index
+
+    fb = problem_mode_index(sc2)
     assert sc2.system.foundation.freq_hz[fb] == pytest.approx(r.final["f_fb"], rel=1e-12)
     out = subprocess.run([sys.executable, "-m", "simmount.cli", "frf", str(path), "--rpm", "600:1400:10", "--json"],
                          capture_output=True, text=True, timeout=300)

@@ -241,14 +241,19 @@ def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
 
 
 def _retune(t: Table, f: Foundation) -> Foundation:
-    """Apply ``mode_freq_hz = { "<mode name>" = f }``: a mode (first whose name starts so) retuned,
+    """Apply ``mode_freq_hz = { "<mode number or name>" = f }``: a mode (by 1-based number, or the
+    first whose name starts so) retuned,
     shape and modal mass kept (the paper's case-3 design variable)."""
     rt = t.table("mode_freq_hz")
     names = [f.mode_name(k) for k in range(f.n_modes)]
     for key in rt.keys():
-        hits = [k for k, n in enumerate(names) if n.lower().startswith(key.lower())]
+        if key.isdigit():
+            hits = [int(key) - 1] if 1 <= int(key) <= f.n_modes else []
+        else:
+            hits = [k for k, n in enumerate(names) if n.lower().startswith(key.lower())]
         if not hits:
-            raise rt.error(key, "names no foundation mode", "the start of one of " + ", ".join(repr(n) for n in names))
+            raise rt.error(key, "names no foundation mode",
+                           f"a mode number 1..{f.n_modes} or the start of one of " + ", ".join(repr(n) for n in names))
         f = f.with_frequency(hits[0], rt.float(key, positive=True))
     rt.done()
     return f

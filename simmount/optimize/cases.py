@@ -122,11 +122,19 @@ def optimal_scenario_dict(sc: Scenario, result: OptimizationResult) -> dict:
         m["shape_factor"] = float(v[f"S{i}"])
         m["diameter_m"] = float(v[f"d{i}"])
     if "f_fb" in v:
-        fb = sc.sections["optimize"].data.get("front_bending_mode", "Front bending")
-        d["foundation"].setdefault("mode_freq_hz", {})[fb] = float(v["f_fb"])
+        k = problem_mode_index(sc)
+        d["foundation"].setdefault("mode_freq_hz", {})[str(k + 1)] = float(v["f_fb"])
     d["name"] = f"{sc.name}-optimum-case{result.case}"
     d["description"] = f"optimum of case {result.case} ({CASES[result.case]}), {result.method}, from {sc.path.name}"
     return d
+
+
+def problem_mode_index(sc: Scenario) -> int:
+    """Index of case 3's free foundation mode in ``sc``."""
+    from .problem import front_bending_index
+
+    t = sc.sections["optimize"]
+    return front_bending_index(sc.system.foundation, t.data.get("front_bending_mode", "Front bending"), t)
 
 
 def table5_text(results) -> str:

@@ -14,6 +14,9 @@ from ..response import engine_load, foundation_response_to_mount_forces, modal_f
 from .constraints import Limits, constraint_values, exterior_penalty
 from .variables import DesignSpace, apply_design
 
+#: Tolerance on the normalised constraints g = value / limit − 1 for "feasible".
+FEASIBILITY_TOL = 1e-6
+
 #: The paper's three cases (§V).
 CASES = {
     1: "coupling neglected: rigid-foundation mount forces applied to the foundation model",
@@ -79,7 +82,10 @@ class Evaluation:
 
     @property
     def feasible(self) -> bool:
-        return all(g <= 1e-9 for g, _ in self.constraints.values())
+        """All g ≤ 1e-6: within one part per million of every limit. An exterior penalty
+        (Eq. 15) leaves an optimum on an active constraint just outside it, by about
+        (∂|RZ|/∂g) / 2W; at W = 1e-4 m that is ~1e-7 here (17.0000015 mm for 17 mm)."""
+        return all(g <= FEASIBILITY_TOL for g, _ in self.constraints.values())
 
 
 def _with_resonances(speed_rpm, omega_n) -> np.ndarray:

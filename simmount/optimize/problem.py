@@ -33,6 +33,23 @@ def _initial_from_mounts(sc: Scenario, names, t: Table) -> dict:
     return v
 
 
+def front_bending_index(foundation, key, t: Table) -> int:
+    """Index of case 3's free mode: ``key`` is a 1-based mode number or the start of a mode name."""
+    n = foundation.n_modes
+    if isinstance(key, int) and not isinstance(key, bool):
+        if not 1 <= key <= n:
+            raise t.error("front_bending_mode", f"is {key}", f"a mode number in 1..{n}")
+        return key - 1
+    if not isinstance(key, str):
+        raise t.error("front_bending_mode", f"is {key!r}", "a mode number or the start of a mode name")
+    modes = [foundation.mode_name(k) for k in range(n)]
+    hits = [k for k, nm in enumerate(modes) if nm.lower().startswith(key.lower())]
+    if not hits:
+        raise t.error("front_bending_mode", f"{key!r} names no foundation mode",
+                      "a mode number or the start of a mode name, one of " + ", ".join(repr(m) for m in modes))
+    return hits[0]
+
+
 def load_cases_from(t: Table) -> tuple:
     cases = []
     for name in t.keys():
@@ -90,15 +107,10 @@ def build_problem(sc: Scenario, case: int) -> Problem:
     axes = tuple(sc.mount_design[n].incline_axis for n in names)
     space = DesignSpace(tuple(free), np.array(lower), np.array([init[k] for k in free]), np.array(upper), names,
                         axes, sc.rubber, sym)
-    fb_name = t.str("front_bending_mode", "Front bending")
+    fb = t.raw("front_bending_mode", "Front bending")
     fb_bounds = t.array("front_bending_bounds_hz", (2,), default=[30.0, 50.0], positive=True)
     if case == 3:
-        modes = [sc.system.foundation.mode_name(k) for k in range(sc.system.foundation.n_modes)]
-        hits = [k for k, nm in enumerate(modes) if nm.lower().startswith(fb_name.lower())]
-        if not hits:
-            raise t.error("front_bending_mode", f"{fb_name!r} names no foundation mode",
-                          "the start of a mode name, one of " + ", ".join(repr(m) for m in modes))
-        k = hits[0]
+        k = front_bending_index(sc.system.foundation, fb, t)
         f0 = float(sc.system.foundation.freq_hz[k])
         if not fb_bounds[0] <= f0 <= fb_bounds[1]:
             raise t.error("front_bending_bounds_hz", f"excludes the mode's {f0:.2f} Hz", "bounds around it")

@@ -53,28 +53,46 @@ class _Counted:
         return f
 
 
-def nelder_mead(fun, u0, *, xatol=1e-4, fatol=1e-10, max_evaluations=20000, initial_step=0.1, progress=None) -> SearchResult:
-    """Bounded Nelder–Mead from ``u0`` in the unit cube (deterministic).
-
-    The initial simplex steps ``initial_step`` of each range from ``u0`` (towards the
-    interior near an upper bound), like fminsearch's 5 % steps but on the
-    normalised scale; the adaptive coefficients of Gao & Han (2012) suit n ≈ 15.
-    """
+def _nm_once(f, u0, xatol, fatol, max_evaluations, initial_step, hist):
     u0 = np.clip(np.asarray(u0, float), 0.0, 1.0)
     n = u0.size
     simplex = np.tile(u0, (n + 1, 1))
     for i in range(n):
         step = initial_step if u0[i] + initial_step <= 1.0 else -initial_step
         simplex[i + 1, i] += step
-    f = _Counted(fun, progress)
-    hist = []
-    t0 = time.perf_counter()
-    res = scipy.optimize.minimize(
+    return scipy.optimize.minimize(
         f, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n, callback=lambda xk: hist.append(f.best),
         options=dict(initial_simplex=simplex, xatol=xatol, fatol=fatol, maxfev=max_evaluations, adaptive=True),
     )
-    return SearchResult(np.clip(res.x, 0, 1), float(res.fun), f.n, np.array(hist), time.perf_counter() - t0,
-                        str(res.message))
+
+
+def nelder_mead(fun, u0, *, xatol=1e-4, fatol=1e-10, max_evaluations=20000, initial_step=0.1, restarts=4,
+                restart_rtol=1e-4, progress=None) -> SearchResult:
+    """Bounded Nelder–Mead from ``u0`` in the unit cube (deterministic), with restarts.
+
+    The initial simplex steps ``initial_step`` of each range from ``u0`` (towards the
+    interior near an upper bound), like fminsearch's 5 % steps but on the
+    normalised scale; the adaptive coefficients of Gao & Han (2012) suit n ≈ 15.
+    A simplex in 15 dimensions often collapses before a minimum (the known failure
+    of Nelder–Mead, McKinnon 1998); as fminsearch users do, the search is restarted
+    from its best point with a fresh simplex, up to ``restarts`` times, while a
+    restart still improves the objective by more than ``restart_rtol`` (relative).
+    """
+    f = _Counted(fun, progress)
+    hist: list = []
+    t0 = time.perf_counter()
+    res = _nm_once(f, u0, xatol, fatol, max_evaluations, initial_step, hist)
+    best_x, best_f, msg, k = res.x, float(res.fun), str(res.message), 0
+    while k < restarts and f.n < max_evaluations:
+        k += 1
+        res = _nm_once(f, best_x, xatol, fatol, max_evaluations - f.n, initial_step, hist)
+        improved = best_f - float(res.fun) > restart_rtol * abs(best_f)
+        if float(res.fun) < best_f:
+            best_x, best_f, msg = res.x, float(res.fun), str(res.message)
+        if not improved:
+            break
+    return SearchResult(np.clip(best_x, 0, 1), best_f, f.n, np.array(hist), time.perf_counter() - t0,
+                        f"{msg} ({k} restart{'s' if k != 1 else ''})")
 
 
 def global_search(fun, u0, *, seed=0, popsize=12, maxiter=150, progress=None) -> SearchResult:
@@ -91,7 +109,7 @@ def global_search(fun, u0, *, seed=0, popsize=12, maxiter=150, progress=None) ->
         f, [(0.0, 1.0)] * n, init=init, maxiter=maxiter, tol=1e-8, seed=seed, polish=False,
         callback=lambda *a, **k: hist.append(f.best), updating="deferred", vectorized=False,
     )
-    nm = nelder_mead(fun, de.x, initial_step=0.02)
+    nm = nelder_mead(fun, de.x, initial_step=0.02, restarts=1)
     hist += list(nm.history)
     best = (nm.x_unit, nm.f) if nm.f <= de.fun else (de.x, float(de.fun))
     return SearchResult(np.asarray(best[0]), float(best[1]), f.n + nm.evaluations, np.array(hist),
