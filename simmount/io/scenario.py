@@ -227,6 +227,14 @@ def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
         from ..structure import load_structure, reduce_structure
 
         attach = {m.foundation_point: engine.cg + m.offset for m in mounts}
+        if t.has("attach_points_m"):
+            # brackets fixed on the frame, independent of where the engine side of a mount sits
+            at = t.table("attach_points_m")
+            for name in at.keys():
+                if name not in attach:
+                    raise at.error(name, "is no mount's foundation_point", "one of " + ", ".join(attach))
+                attach[name] = at.array(name, (3,))
+            at.done()
         fe = load_structure(_resolve(base, t.str("structure")), attach, resp_pos)
         n = t.int("n_modes", 24, lo=1)
         corr = t.str("correction", "none", choices=("none", "residual"))

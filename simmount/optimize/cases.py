@@ -121,6 +121,12 @@ def optimal_scenario_dict(sc: Scenario, result: OptimizationResult) -> dict:
         m["incline_deg"] = float(v[f"alpha{i}"])
         m["shape_factor"] = float(v[f"S{i}"])
         m["diameter_m"] = float(v[f"d{i}"])
+    f = sc.system.foundation
+    if d["foundation"]["kind"] == "structure":
+        # the frame brackets stay where they were (the optimiser moves only the engine side)
+        d["foundation"]["attach_points_m"] = {
+            m.foundation_point: f.points[f.point_index(m.foundation_point)].tolist() for m in sc.system.mounts
+        }
     if "f_fb" in v:
         k = problem_mode_index(sc)
         d["foundation"].setdefault("mode_freq_hz", {})[str(k + 1)] = float(v["f_fb"])
