@@ -49,8 +49,8 @@ DEFAULT_RESPONSE_POINTS = {"passenger_centre": np.array([-1.50, 0.0, 1.05])}
 KNOBS = (
     ("front_axle", "spring_k_vertical_N_per_m", None, 1.5e4, 8.0e4, "A"),
     ("rear_axle", "spring_k_vertical_N_per_m", None, 1.5e4, 8.0e4, "A"),
-    ("front_axle", "anti_roll_N_m_per_rad", None, 1.0e3, 2.0e5, "A"),
-    ("rear_axle", "anti_roll_N_m_per_rad", None, 1.0e3, 2.0e5, "A"),
+    ("front_axle", "anti_roll_N_m_per_rad", None, 1.0e3, 5.0e5, "A"),
+    ("rear_axle", "anti_roll_N_m_per_rad", None, 1.0e3, 5.0e5, "A"),
     ("front_axle", "tyre_k_vertical_N_per_m", None, 1.5e5, 4.0e5, "A"),
     ("rear_axle", "tyre_k_vertical_N_per_m", None, 1.5e5, 4.0e5, "A"),
     ("front_axle", "tyre_k_lateral_N_per_m", None, 1.0e5, 3.0e6, "A"),
