@@ -147,3 +147,12 @@ def test_both_inertia_conventions_are_physical():
         d["engine"]["inertia_kg_m2"]["products"] = conv
         j = scenario_from_dict(d, "x.toml").system.engine.inertia
         assert np.linalg.eigvalsh(j).min() > 0
+
+
+def test_negative_stiffness():
+    d = base()
+    m = d["mounts"][0]
+    del m["shape_factor"], m["diameter_m"]
+    m["stiffness_N_per_m"] = [1e5, -1e5, 4e5]
+    e = error_of(d)
+    assert e.field == "mounts[0].stiffness_N_per_m" and "positive" in str(e)
