@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from simmount.io.toml_write import dumps
 from tests.test_scenario import inline
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -20,31 +21,8 @@ def simmount(*args, cwd=None):
 
 
 def write_toml(path: Path, d: dict) -> Path:
-    def val(v):
-        if isinstance(v, str):
-            return json.dumps(v)
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, dict):
-            return "{ " + ", ".join(f"{json.dumps(k)} = {val(x)}" for k, x in v.items()) + " }"
-        if isinstance(v, list):
-            return "[" + ", ".join(val(x) for x in v) + "]"
-        return repr(float(v)) if isinstance(v, float) else str(v)
-
-    lines = []
-    for k, v in d.items():
-        if not isinstance(v, (dict, list)) or (isinstance(v, list) and v and not isinstance(v[0], dict)):
-            lines.append(f"{json.dumps(k)} = {val(v)}")
-    for k, v in d.items():
-        if isinstance(v, dict):
-            lines.append(f"[{k}]")
-            lines += [f"{json.dumps(a)} = {val(b)}" for a, b in v.items()]
-        elif isinstance(v, list) and v and isinstance(v[0], dict):
-            for item in v:
-                lines.append(f"[[{k}]]")
-                lines += [f"{json.dumps(a)} = {val(b)}" for a, b in item.items()]
-    path.write_text("\n".join(lines) + "\n")
-    assert tomllib.loads(path.read_text()) == d
+    path.write_text(dumps(d))
+    assert tomllib.loads(path.read_text()) == d  # the writer round-trips the scenario subset
     return path
 
 

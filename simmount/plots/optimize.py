@@ -4,10 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from ._figure import finish, plt, stacked_axes
 
 
 def plot_response_cases(speed_rpm, curves: dict, path: Path, title: str = "") -> Path:
@@ -19,31 +16,22 @@ def plot_response_cases(speed_rpm, curves: dict, path: Path, title: str = "") ->
     ax.set_ylabel("|z| passenger-compartment centre [µm]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    fig.suptitle(title or "Objective of Eq. (15) vs rpm")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return finish(fig, path, title or "Objective of Eq. (15) vs rpm")
 
 
 def plot_force_comparison(initial, optimum, path: Path, title: str = "") -> Path:
     """Transmitted force per mount vs rpm, initial vs optimal design (ForcedResponse each)."""
     fi, fo = initial.mount_force_magnitude(), optimum.mount_force_magnitude()
     n = len(initial.mount_names)
-    fig, axes = plt.subplots(n, 1, figsize=(8, 2.4 * n), sharex=True, squeeze=False)
-    for i, name in enumerate(initial.mount_names):
-        ax = axes[i, 0]
-        ax.plot(initial.speed_rpm, fi[i], label="initial")
-        ax.plot(optimum.speed_rpm, fo[i], label="optimum")
+    fig, axes = stacked_axes(n, 2.4)
+    for ax, name, a, b in zip(axes, initial.mount_names, fi, fo):
+        ax.plot(initial.speed_rpm, a, label="initial")
+        ax.plot(optimum.speed_rpm, b, label="optimum")
         ax.set_ylabel(f"|F| {name} [N]")
         ax.grid(True, alpha=0.3)
-    axes[0, 0].legend(fontsize=8)
-    axes[-1, 0].set_xlabel("engine speed [rpm]")
-    fig.suptitle(title or "Transmitted mount forces, initial vs optimum")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("engine speed [rpm]")
+    return finish(fig, path, title or "Transmitted mount forces, initial vs optimum")
 
 
 def plot_convergence(histories: dict, path: Path, title: str = "") -> Path:
@@ -55,8 +43,4 @@ def plot_convergence(histories: dict, path: Path, title: str = "") -> Path:
     ax.set_ylabel("Eq. (15) objective [m]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    fig.suptitle(title or "Convergence history")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return finish(fig, path, title or "Convergence history")

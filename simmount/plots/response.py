@@ -4,10 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from ._figure import finish, plt, stacked_axes
 
 
 def plot_mount_forces(flexible, rigid, path: Path, title: str = "") -> Path:
@@ -21,20 +18,15 @@ def plot_mount_forces(flexible, rigid, path: Path, title: str = "") -> Path:
     """
     fm, rm = flexible.mount_force_magnitude(), rigid.mount_force_magnitude()
     n = len(flexible.mount_names)
-    fig, axes = plt.subplots(n, 1, figsize=(8, 2.6 * n), sharex=True, squeeze=False)
-    for i, name in enumerate(flexible.mount_names):
-        ax = axes[i, 0]
-        ax.semilogy(flexible.speed_rpm, fm[i], label="flexible foundation (coupled, Eq. 11/14)")
-        ax.semilogy(rigid.speed_rpm, rm[i], "--", label="rigid foundation")
+    fig, axes = stacked_axes(n, 2.6)
+    for ax, name, f_i, r_i in zip(axes, flexible.mount_names, fm, rm):
+        ax.semilogy(flexible.speed_rpm, f_i, label="flexible foundation (coupled, Eq. 11/14)")
+        ax.semilogy(rigid.speed_rpm, r_i, "--", label="rigid foundation")
         ax.set_ylabel(f"|F| {name} [N]")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0, 0].legend(loc="upper left", fontsize=8)
-    axes[-1, 0].set_xlabel("engine speed [rpm]  (2nd order: f = rpm/30 Hz)")
-    fig.suptitle(title or "Transmitted mount forces")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    axes[0].legend(loc="upper left", fontsize=8)
+    axes[-1].set_xlabel("engine speed [rpm]  (2nd order: f = rpm/30 Hz)")
+    return finish(fig, path, title or "Transmitted mount forces")
 
 
 def plot_response_points(flexible, rigid, path: Path, title: str = "") -> Path:
@@ -48,8 +40,4 @@ def plot_response_points(flexible, rigid, path: Path, title: str = "") -> Path:
     ax.set_ylabel("|z| [µm]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    fig.suptitle(title or "Response-point displacement")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return finish(fig, path, title or "Response-point displacement")
