@@ -12,7 +12,9 @@ One ``.rrd`` per run with an embedded default blueprint. Layout (entity paths):
 * ``envelope/<m>/runup`` (time and rpm) and ``envelope/<m>/core`` (rpm only) —
   2nd-order run-up envelope beside |F|(rpm) of Eq. (14);
 * ``world/…`` — 3D: engine box on its transform (motion × ``display_scale``),
-  foundation drawn through its points deformed by Φ q_c × the same scale,
+  the foundation deformed by Φ q_c × the same scale: its frame lines
+  (``Foundation.polylines``: side rails, cross-members) when it has them, else
+  segments through its named points (mount-point ring, spokes to response points);
   mount-force arrows [m per N stated in the view name].
 
 Timelines: ``time`` (duration, integer ns) and, when the speed never decreases,
@@ -29,6 +31,7 @@ import uuid
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
 
@@ -41,10 +44,18 @@ def _ns(t) -> np.ndarray:
     return np.round(np.asarray(t) * 1e9).astype("int64").astype("timedelta64[ns]")
 
 
-def blueprint(mount_names, response_names, display_scale: float, arrow_scale: float, timeline: str = "time"):
+def blueprint(
+    mount_names,
+    response_names,
+    display_scale: float,
+    arrow_scale: float,
+    timeline: str = "time",
+    frame: bool = False,
+):
     """The default layout: 3D view and summary on the left; per-mount, engine,
     foundation and input tabs, the passenger-compartment response and the
-    envelope-vs-|F|(rpm) views on the right. One unit per plot."""
+    envelope-vs-|F|(rpm) views on the right. One unit per plot. ``frame``: the 3D
+    view draws the foundation's frame lines (its name says their motion is magnified too)."""
     ts = rrb.TimeSeriesView
 
     def mount_tab(m):
@@ -102,7 +113,12 @@ def blueprint(mount_names, response_names, display_scale: float, arrow_scale: fl
             rrb.Vertical(
                 rrb.Spatial3DView(
                     origin="world",
-                    name=f"engine on mounts (motion ×{display_scale:.3g}, force arrows {arrow_scale:.2g} m/N)",
+                    name=(
+                        f"engine on mounts and frame (engine and frame motion ×{display_scale:.3g}, "
+                        f"force arrows {arrow_scale:.2g} m/N)"
+                        if frame
+                        else f"engine on mounts (motion ×{display_scale:.3g}, force arrows {arrow_scale:.2g} m/N)"
+                    ),
                 ),
                 rrb.TextDocumentView(origin="summary", name="summary"),
                 row_shares=[3, 2],
@@ -144,6 +160,31 @@ def _matrix_to_quat(r: np.ndarray) -> np.ndarray:
     return q
 
 
+def _named_points(foundation) -> np.ndarray:
+    """Indices of the foundation points on no frame line (attach and response points)."""
+    p = len(foundation.point_names)
+    if not foundation.polylines:
+        return np.arange(p)
+    return np.setdiff1d(np.arange(p), np.concatenate([np.asarray(x, int) for x in foundation.polylines]))
+
+
+def _strips_array(points: np.ndarray, lengths: np.ndarray) -> pa.Array:
+    """Line strips of different lengths as one Arrow column (the numpy fast path of
+    `rr.LineStrips3D` takes equal lengths only; a list of arrays converts strip by strip).
+
+    Parameters
+    ----------
+    points : ndarray, shape (sum(lengths), 3)
+        The strips' points one after the other [m].
+    lengths : ndarray of int, shape (n_strips,)
+    """
+    dtype = rr.components.LineStrip3DBatch([]).as_arrow_array().type
+    flat = pa.array(np.ascontiguousarray(points, np.float32).ravel(), type=pa.float32())
+    inner = pa.FixedSizeListArray.from_arrays(flat, type=dtype.value_type)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+    return pa.ListArray.from_arrays(pa.array(offsets), inner, type=dtype)
+
+
 def _rotvec_to_quat(rv: np.ndarray) -> np.ndarray:
     """Quaternions (x, y, z, w) of rotation vectors, shape (F, 3) → (F, 4)."""
     ang = np.linalg.norm(rv, axis=1)
@@ -183,7 +224,7 @@ class RunRecorder:
     # -- setup -----------------------------------------------------------
     def _open(self, scale: float, arrow: float) -> None:
         s = self.system
-        bp = blueprint(s.mount_names, s.response_points, scale, arrow)
+        bp = blueprint(s.mount_names, s.response_points, scale, arrow, frame=bool(s.foundation.polylines))
         self.rec.save(self.path, default_blueprint=bp)
         self._bp_logged = True
         self.rec.send_property(
@@ -252,9 +293,10 @@ class RunRecorder:
         self.rec.log(
             "world/frame", rr.LineStrips3D.from_fields(radii=0.004, colors=[(90, 90, 90, 255)]), static=True
         )
+        names = s.foundation.point_names
         self.rec.log(
             "world/frame/points",
-            rr.Points3D.from_fields(radii=0.01, labels=list(s.foundation.point_names)),
+            rr.Points3D.from_fields(radii=0.01, labels=[names[i] for i in _named_points(s.foundation)]),
             static=True,
         )
         self.rec.log(
@@ -363,9 +405,24 @@ class RunRecorder:
         pts = np.broadcast_to(f.points, (nf,) + f.points.shape).copy()  # (F, p, 3)
         if f.n_modes:
             pts += sc * np.einsum("pik,kf->fpi", f.phi, h.modal[:, pick])
-        # the frame as 2-point segments: the mount-point ring and spokes to each response point
-        seg = [(mpts[k], mpts[(k + 1) % len(mpts)]) for k in range(len(mpts))] if len(mpts) > 1 else []
-        seg += [(r, m) for r in rpts for m in mpts]
+        if f.polylines:
+            # the frame's own lines (rails, cross-members), all frames in one ragged column
+            lines = [np.asarray(x, int) for x in f.polylines]
+            lens = np.array([x.size for x in lines])
+            strips = pts[:, np.concatenate(lines), :]  # (F, sum(lens), 3)
+            rr.send_columns(
+                "world/frame",
+                indexes=idx,
+                columns=rr.LineStrips3D.columns(
+                    strips=_strips_array(strips.reshape(-1, 3), np.tile(lens, nf))
+                ).partition([len(lines)] * nf),
+                recording=rec,
+            )
+            seg = []
+        else:
+            # no mesh: the frame as 2-point segments, the mount-point ring and spokes to each response point
+            seg = [(mpts[k], mpts[(k + 1) % len(mpts)]) for k in range(len(mpts))] if len(mpts) > 1 else []
+            seg += [(r, m) for r in rpts for m in mpts]
         if seg:
             ij = np.array(seg)
             strips = pts[:, ij, :]  # (F, n_seg, 2, 3)
@@ -375,10 +432,13 @@ class RunRecorder:
                 columns=rr.LineStrips3D.columns(strips=strips.reshape(-1, 2, 3)).partition([len(seg)] * nf),
                 recording=rec,
             )
+        named = _named_points(f)
         rr.send_columns(
             "world/frame/points",
             indexes=idx,
-            columns=rr.Points3D.columns(positions=pts.reshape(-1, 3)).partition([len(names)] * nf),
+            columns=rr.Points3D.columns(positions=pts[:, named, :].reshape(-1, 3)).partition(
+                [named.size] * nf
+            ),
             recording=rec,
         )
         org = np.broadcast_to(s.engine.cg + np.array([m.offset for m in s.mounts]), (nf, len(s.mounts), 3))

@@ -27,6 +27,11 @@ class Foundation:
         Translations of each point in each mode [m per unit modal coordinate].
     mode_names : tuple of str, length n_modes
         Descriptions of the modes ("Front bending", ...); may be empty strings.
+    polylines : tuple of int arrays, optional
+        Drawing only: each entry is a sequence of indices into ``points`` / ``phi``
+        forming one line of the structure (a side rail, a cross-member), drawn
+        deformed by ``phi @ q``. The physics never reads it; empty when the
+        foundation has no mesh (inline, rigid, modal file).
 
     A foundation with ``n_modes == 0`` is rigid ground.
     """
@@ -38,6 +43,7 @@ class Foundation:
     points: np.ndarray
     phi: np.ndarray
     mode_names: tuple = ()
+    polylines: tuple = ()
 
     @property
     def n_modes(self) -> int:

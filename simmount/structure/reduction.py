@@ -81,19 +81,64 @@ def residual_modes(fe: StructureModel, phi: np.ndarray, order: int = 1) -> tuple
     return np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi), psi
 
 
+def frame_drawing_nodes(fe: StructureModel) -> tuple:
+    """The frame as drawn lines: side rails front to rear, then each cross-member
+    left to right (drawing only).
+
+    Returns
+    -------
+    names : tuple of str
+        One per distinct frame node used, ``frame/rail_left/007``,
+        ``frame/rail_right/007``, ``frame/cross_2/003`` (cross-members numbered from
+        1 in assembly order; their end nodes are the rail nodes and keep the rail names).
+    nodes : ndarray of int, shape (n_draw,)
+        FE node of each name (translation DOFs ``6 node + (0, 1, 2)``).
+    lines : tuple of ndarray of int
+        Each line as indices into ``names`` / ``nodes``, in order along the member.
+    """
+    order: dict = {}
+    names = []
+
+    def index(node, name):
+        if node not in order:
+            order[node] = len(names)
+            names.append(name)
+        return order[node]
+
+    lines = []
+    for side, rail in (("rail_left", fe.rail_left), ("rail_right", fe.rail_right)):
+        lines.append(np.array([index(int(j), f"frame/{side}/{i:03d}") for i, j in enumerate(rail)], dtype=int))
+    # cross-member elements are assembled as chains, rail node to rail node, one
+    # member after another: a new chain starts where an element does not continue the last
+    chains = []
+    for a, b in fe.elements[fe.element_group == "cross_member"]:
+        if chains and chains[-1][-1] == a:
+            chains[-1].append(int(b))
+        else:
+            chains.append([int(a), int(b)])
+    for c, chain in enumerate(chains, start=1):
+        lines.append(np.array([index(j, f"frame/cross_{c}/{i:03d}") for i, j in enumerate(chain)], dtype=int))
+    return tuple(names), np.array(list(order), dtype=int), tuple(lines)
+
+
 def foundation_from_shapes(fe: StructureModel, freq_hz: np.ndarray, psi: np.ndarray, names) -> Foundation:
-    """`Foundation` with unit modal masses and shapes at all named points."""
+    """`Foundation` with unit modal masses and shapes at all named points, then the
+    frame's drawing nodes (`frame_drawing_nodes`) with ``polylines`` through them."""
     pnames, pts, ops = fe.point_ops()
     phi_pts = np.einsum("pin,nk->pik", ops, psi)
+    dnames, dnodes, lines = frame_drawing_nodes(fe)
+    phi_draw = psi[6 * dnodes[:, None] + np.arange(3)]  # (n_draw, 3, n_modes): node translations
+    off = len(pnames)
     n = freq_hz.size
     return Foundation(
         freq_hz=np.asarray(freq_hz, float),
         modal_mass=np.ones(n),
         damping_ratio=np.full(n, fe.damping_ratio),
-        point_names=tuple(pnames),
-        points=pts,
-        phi=phi_pts,
+        point_names=tuple(pnames) + dnames,
+        points=np.vstack([pts, fe.nodes[dnodes]]),
+        phi=np.concatenate([phi_pts, phi_draw], axis=0),
         mode_names=tuple(names),
+        polylines=tuple(off + line for line in lines),
     )
 
 
@@ -116,7 +161,8 @@ def reduce_structure(fe: StructureModel, n_modes: int = 24, correction: str = "n
     -------
     Foundation
         Modal masses 1 (mass-normalised shapes), damping ratio of the structure,
-        points = attach points then response points, mode names from
+        points = attach points, response points, then the frame's drawing nodes
+        (``frame/...``, with ``polylines`` through them), mode names from
         `classify_modes` ("residual k" for the pseudo-modes).
     """
     if correction not in CORRECTIONS:
