@@ -156,3 +156,12 @@ def test_negative_stiffness():
     m["stiffness_N_per_m"] = [1e5, -1e5, 4e5]
     e = error_of(d)
     assert e.field == "mounts[0].stiffness_N_per_m" and "positive" in str(e)
+
+
+def test_npz_round_trip_keeps_polylines(tmp_path):
+    from dataclasses import replace
+
+    f = replace(random_foundation(["a", "b", "c"], np.zeros((3, 3)), n_modes=2), polylines=(np.array([0, 1]), np.array([1, 2, 0])))
+    save_foundation(tmp_path / "f.npz", f)
+    g = load_foundation(tmp_path / "f.npz")
+    assert [list(p) for p in g.polylines] == [[0, 1], [1, 2, 0]]

@@ -44,7 +44,7 @@ def test_foundation_shapes_are_the_fe_shapes(setup):
     fe, system, _ = setup
     fnd = system.foundation
     assert fnd.n_modes == 24
-    assert fnd.point_names == ("mount1", "mount2", "mount3", "passenger_centre")
+    assert fnd.point_names[:4] == ("mount1", "mount2", "mount3", "passenger_centre")  # then the frame drawing nodes
     np.testing.assert_allclose(fnd.modal_mass, 1.0)
     np.testing.assert_allclose(fnd.damping_ratio, 0.003)  # stated in the structure TOML
     assert all(name for name in fnd.mode_names)

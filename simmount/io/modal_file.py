@@ -9,6 +9,8 @@ Layout (all arrays SI)::
     points         (p, 3)     positions in vehicle axes [m]
     phi            (p, 3, n)  translations of each point in each mode
     mode_names     (n,)       str, optional descriptions
+    polyline_index (k,)       int, optional: point indices of the drawn lines, concatenated
+    polyline_length (m,)      int, optional: number of points of each drawn line (drawing only)
 """
 
 from __future__ import annotations
@@ -28,6 +30,8 @@ def save_foundation(path, f: Foundation) -> None:
         path, freq_hz=f.freq_hz, modal_mass=f.modal_mass, damping_ratio=f.damping_ratio,
         point_names=np.array(f.point_names, dtype=str), points=f.points, phi=f.phi,
         mode_names=np.array([f.mode_name(k) for k in range(f.n_modes)], dtype=str),
+        polyline_index=np.concatenate([np.asarray(p, int) for p in f.polylines]) if f.polylines else np.zeros(0, int),
+        polyline_length=np.array([len(p) for p in f.polylines], dtype=int),
     )
 
 
@@ -47,11 +51,17 @@ def load_foundation(path) -> Foundation:
         arrays = {k: data[k] for k in data.files}
     names = tuple(str(s) for s in arrays["point_names"])
     mode_names = tuple(str(s) for s in arrays.get("mode_names", ()))
+    lengths = np.asarray(arrays.get("polyline_length", np.zeros(0, int)), int)
+    index = np.asarray(arrays.get("polyline_index", np.zeros(0, int)), int)
+    if lengths.sum() != index.size or (index.size and (index.min() < 0 or index.max() >= len(names))):
+        raise InputError(path, "polyline_index", "does not match polyline_length and the points",
+                         "point indices, as many as the lengths add up to")
+    polylines = tuple(np.split(index, np.cumsum(lengths)[:-1])) if lengths.size else ()
     return check_foundation(
         Foundation(
             np.asarray(arrays["freq_hz"], float), np.asarray(arrays["modal_mass"], float),
             np.asarray(arrays["damping_ratio"], float), names, np.asarray(arrays["points"], float),
-            np.asarray(arrays["phi"], float), mode_names,
+            np.asarray(arrays["phi"], float), mode_names, polylines,
         ),
         path, "",
     )

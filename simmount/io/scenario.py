@@ -9,7 +9,7 @@ expected (`InputError`).
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -243,7 +243,7 @@ def _foundation(t: Table, file, engine: Engine, mounts, base: Path) -> tuple:
         f = _retune(t, f)
     if t.has("damping_ratio") and kind in ("structure", "file"):
         zeta = t.float("damping_ratio", nonneg=True)
-        f = Foundation(f.freq_hz, f.modal_mass, np.full(f.n_modes, zeta), f.point_names, f.points, f.phi, f.mode_names)
+        f = replace(f, damping_ratio=np.full(f.n_modes, zeta))
     t.done()
     return f, tuple(resp_pos), fe
 
@@ -319,11 +319,11 @@ def scenario_from_dict(data: dict, path) -> Scenario:
     for j, p in enumerate(resp):
         if p not in foundation.point_names:
             raise InputError(path, f"response.points[{j}]", f"{p!r} is not a foundation point",
-                             "one of " + ", ".join(foundation.point_names))
+                             "one of " + ", ".join(_named(foundation)))
     for i, m in enumerate(mounts):
         if m.foundation_point not in foundation.point_names:
             raise InputError(path, f"mounts[{i}].foundation_point", f"{m.foundation_point!r} is not a foundation point",
-                             "one of " + ", ".join(foundation.point_names))
+                             "one of " + ", ".join(_named(foundation)))
     st = top.table("frf", {})
     sp = st.table("speed_rpm", {})
     speed = speed_grid(sp.float("start", 600.0), sp.float("stop", 6000.0), sp.float("step", 10.0),
@@ -334,6 +334,11 @@ def scenario_from_dict(data: dict, path) -> Scenario:
     top.done()
     system = MountSystem(engine, tuple(mounts), foundation, tuple(resp), zeta)
     return Scenario(path, name, system, unbalance, speed, rubber, design, sections, extras, data, structure)
+
+
+def _named(f: Foundation) -> list:
+    """Point names for messages, without the frame's drawing nodes (``frame/…``)."""
+    return [n for n in f.point_names if not n.startswith("frame/")]
 
 
 def _check_mounts(top: Table, mounts) -> None:

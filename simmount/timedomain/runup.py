@@ -292,7 +292,7 @@ def run(
         from .. import recording
 
         rrd = Path(out) if out is not None else unique_log_path(name)
-        recorder = recording.RunRecorder(rrd, system, name)
+        recorder = recording.RunRecorder(rrd, system, name, display_scale=settings.display_scale)
         recorder.log_static(settings_markdown(name, settings, ex.version()), profile)
     versions = {"exudyn": ex.version()}
     if recorder is not None:
