@@ -156,6 +156,16 @@ def main(argv=None):
         else:
             ivp[method] = {"rtol": None, "wall_s": None, "envelope_err": err}
 
+    # The same comparison at the accuracy Exudyn actually reached (its envelope error is far
+    # below the 0.5 % target), DOP853 being solve_ivp's best method at tight tolerances.
+    matched = {"target_err": env_err, "rtol": None, "wall_s": None}
+    for rtol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9):
+        wall, x, v, nfev = solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, "DOP853", rtol)
+        err = envelope_error(h, mount_forces(mats, x, v, st.damping), f_ref)
+        if err <= env_err:
+            matched.update(rtol=rtol, wall_s=wall, envelope_err=err, nfev=nfev)
+            break
+
     w = statistics.median(walls)
     wi = statistics.median(walls_int)
     wr = statistics.median(walls_rec)
@@ -182,6 +192,8 @@ def main(argv=None):
         "history_rms_rel_err": rep.crosscheck.get("history_rms_rel_err"),
         "envelope_median_ratio": rep.crosscheck.get("envelope_median_ratio"),
         "solve_ivp": ivp,
+        "solve_ivp_matched_accuracy": matched,
+        "speedup_vs_matched_solve_ivp": matched["wall_s"] / w if matched["wall_s"] else None,
         "speedup_vs_best_solve_ivp": best_ivp / w if best_ivp else None,
         "speedup_cpu_vs_best_solve_ivp": best_cpu / statistics.median(cpus) if best_cpu else None,
         "speedup_integration_vs_best_solve_ivp": best_ivp / wi if best_ivp else None,
@@ -214,6 +226,13 @@ def main(argv=None):
             )
         else:
             print(f"  solve_ivp {m}: target not reached down to rtol 1e-8")
+    if matched["wall_s"]:
+        print(
+            f"  solve_ivp DOP853 at Exudyn's own accuracy ({100 * env_err:.4f} %): rtol {matched['rtol']:.0e}, "
+            f"{matched['wall_s']:.2f} s (one run) → whole Exudyn run {matched['wall_s'] / w:.1f}× faster"
+        )
+    else:
+        print(f"  solve_ivp DOP853 did not reach Exudyn's accuracy ({100 * env_err:.4f} %) down to rtol 1e-9")
     print(f"  peak RSS {out['peak_rss_MB']:.0f} MB")
 
 
