@@ -15,6 +15,7 @@ from .model import MountSystem
 from .modes import undamped_modes
 
 DAMPING_MODELS = ("modal", "physical")
+_BLOCK = 256  # speeds per block in `modal_frf`
 
 
 def modal_receptance(omega_n, zeta, omega) -> np.ndarray:
@@ -44,20 +45,24 @@ def modal_frf(out: np.ndarray, u: np.ndarray, omega_n, zeta, load: np.ndarray, o
     ndarray, shape (n_out, n_freq), complex
     """
     participation = (out @ u) * (u.T @ load)  # (n_out, n_modes), real
-    wn = np.asarray(omega_n)[:, None]
-    w = np.asarray(omega)[None, :]
-    re = wn * wn - w * w
-    im = (2 * np.asarray(zeta).reshape(-1, 1) * wn) * w
-    inv = re * re
-    inv += im * im
-    np.reciprocal(inv, out=inv)
-    re *= inv
-    im *= inv
-    # real BLAS products on Re and Im of the receptance: ~3x faster than one complex product
-    y = np.empty((participation.shape[0], w.shape[1]), complex)
-    y.real = participation @ re
-    y.imag = participation @ im
-    np.negative(y.imag, out=y.imag)
+    wn2 = (np.asarray(omega_n) ** 2)[:, None]
+    c = (2 * np.asarray(zeta) * np.asarray(omega_n))[:, None]
+    omega = np.asarray(omega, float)
+    y = np.empty((participation.shape[0], omega.size), complex)
+    y_ri = y.view(float).reshape(participation.shape[0], omega.size, 2)
+    # Blocks of speeds keep the (n_modes, block) temporaries in cache (2x faster than one
+    # pass at 2,000 speeds); real BLAS products on Re and Im of the receptance.
+    for a in range(0, omega.size, _BLOCK):
+        w = omega[None, a : a + _BLOCK]
+        re = wn2 - w * w
+        im = c * w
+        inv = re * re
+        inv += im * im
+        np.reciprocal(inv, out=inv)
+        re *= inv
+        im *= inv
+        y_ri[:, a : a + _BLOCK, 0] = participation @ re
+        y_ri[:, a : a + _BLOCK, 1] = -(participation @ im)
     return y
 
 
