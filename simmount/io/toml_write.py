@@ -35,12 +35,13 @@ def _is_table_array(v) -> bool:
 
 
 def _emit(d: dict, prefix: str, lines: list) -> None:
-    scalars = {k: v for k, v in d.items() if not (isinstance(v, dict) and prefix is not None) and not _is_table_array(v)}
-    for k, v in scalars.items():
-        lines.append(f"{_key(k)} = {_value(v)}")
+    """Scalars and arrays of ``d`` first, then each sub-table and array of tables."""
+    for k, v in d.items():
+        if not isinstance(v, dict) and not _is_table_array(v):
+            lines.append(f"{_key(k)} = {_value(v)}")
     for k, v in d.items():
         name = f"{prefix}.{_key(k)}" if prefix else _key(k)
-        if isinstance(v, dict) and prefix is not None:
+        if isinstance(v, dict):
             lines.append(f"\n[{name}]")
             _emit(v, name, lines)
         elif _is_table_array(v):
