@@ -58,14 +58,25 @@ class Limits:
 
 
 def static_mount_deflections(system: MountSystem, load6: np.ndarray) -> np.ndarray:
-    """Mount deflections x_m − x_mc [m] under a static load on rigid ground, shape (n_mounts, 3).
+    """Mount deflections x_m − x_mc [m] under static loads on rigid ground.
 
     Solves Σ K_e,i x_e = F (Eq. 4 with ẍ = 0 and x_mc = 0), then Eq. (1).
+
+    Parameters
+    ----------
+    load6 : ndarray, shape (6,) or (n_cases, 6)
+        Generalised loads (F, M) on the CG [N, N m].
+
+    Returns
+    -------
+    ndarray, shape (n_mounts, 3) or (n_cases, n_mounts, 3)
     """
     k = np.array([m.stiffness_matrix() for m in system.mounts])
     r = np.array([m.offset for m in system.mounts])
-    x = np.linalg.solve(engine_mount_stiffness(k, r).sum(axis=0), load6)
-    return x[:3] + transformation_matrix(r) @ x[3:]
+    loads = np.atleast_2d(load6)
+    x = np.linalg.solve(engine_mount_stiffness(k, r).sum(axis=0), loads.T).T  # (n_cases, 6)
+    d = x[:, None, :3] + np.einsum("mij,cj->cmi", transformation_matrix(r), x[:, 3:])
+    return d[0] if np.ndim(load6) == 1 else d
 
 
 def constraint_values(system: MountSystem, design: dict, load_cases, limits: Limits) -> dict:
@@ -83,15 +94,16 @@ def constraint_values(system: MountSystem, design: dict, load_cases, limits: Lim
         ``shear_strain`` or ``deflection_m``.
     """
     out = {}
-    for lc in load_cases:
-        d = static_mount_deflections(system, lc.load(system.engine.mass))
-        for m, di in zip(system.mounts, d):
+    defl = static_mount_deflections(system, np.array([lc.load(system.engine.mass) for lc in load_cases]))
+    size = np.linalg.norm(defl, axis=2)  # (n_cases, n_mounts)
+    for c, lc in enumerate(load_cases):
+        for i, m in enumerate(system.mounts):
             if lc.check_deflection:
-                v = float(np.linalg.norm(di))
+                v = float(size[c, i])
                 out[f"{lc.name}/{m.name}/deflection_m"] = (v / limits.deflection - 1.0, v)
             if lc.check_strain and m.name in design:
                 s, dia = design[m.name]
-                eps, gam = disc_strains(m.rotation.T @ di, s, dia)
+                eps, gam = disc_strains(m.rotation.T @ defl[c, i], s, dia)
                 out[f"{lc.name}/{m.name}/compression_strain"] = (float(eps) / limits.compression_strain - 1.0, float(eps))
                 out[f"{lc.name}/{m.name}/shear_strain"] = (float(gam) / limits.shear_strain - 1.0, float(gam))
     return out
