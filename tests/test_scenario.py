@@ -165,3 +165,11 @@ def test_npz_round_trip_keeps_polylines(tmp_path):
     save_foundation(tmp_path / "f.npz", f)
     g = load_foundation(tmp_path / "f.npz")
     assert [list(p) for p in g.polylines] == [[0, 1], [1, 2, 0]]
+
+
+def test_array_of_booleans_or_ragged_is_refused():
+    for bad in ([True, False, True], [[0.1, 0.2], [0.3]]):
+        d = base()
+        d["mounts"][0]["offset_m"] = bad
+        e = error_of(d)
+        assert e.field == "mounts[0].offset_m" and "an array of numbers" in str(e)

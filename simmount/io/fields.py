@@ -112,11 +112,12 @@ class Table:
         """A numeric array; ``shape`` may contain None for free axes."""
         v = self.raw(key, default)
         try:
+            raw = np.array(v)
             a = np.array(v, dtype=float)
         except (TypeError, ValueError):
             raise self.error(key, f"is {v!r}", "an array of numbers") from None
-        if a.dtype == object or (isinstance(v, (list, tuple)) and any(isinstance(x, bool) for x in np.ravel(v))):
-            raise self.error(key, "is not a numeric array", "an array of numbers")
+        if raw.dtype.kind not in "iuf":  # booleans, strings, ragged lists
+            raise self.error(key, f"is {v!r}", "an array of numbers")
         if shape is not None:
             ok = a.ndim == len(shape) and all(s is None or s == n for s, n in zip(shape, a.shape))
             if not ok:
