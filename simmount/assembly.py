@@ -58,9 +58,12 @@ def coupled_stiffness(system: MountSystem) -> np.ndarray:
     ``Σ K_e,i`` (Eq. 6), with ``K_m``'s mount rows the ``K_mc,i^T`` of Eq. (7).
     All mounts at once (vectorised: this is the optimiser's inner loop).
     """
-    f = system.foundation
+    return _coupled_stiffness(system.foundation, *_mount_arrays(system))
+
+
+def _coupled_stiffness(f, k, r, u) -> np.ndarray:
+    """`coupled_stiffness` from the arrays of `_mount_arrays`."""
     n = f.n_modes
-    k, r, u = _mount_arrays(system)
     kmc = foundation_coupling_stiffness(k, r)  # (nm, 6, 3)
     kk = np.empty((n + 6, n + 6))
     kk[:n, :n] = np.einsum("mia,mij,mjb->ab", u, k, u)
@@ -93,12 +96,14 @@ def physical_damping(system: MountSystem) -> np.ndarray:
     adds its modal damping ``diag(2 ζ_k ω_k m_k)``. Not in the paper, whose
     Eq. (14) uses modal damping of the coupled modes instead.
     """
-    f = system.foundation
+    c_m = np.array([m.damping_matrix() for m in system.mounts])
+    return _physical_damping(system.foundation, mount_operators(system), c_m)
+
+
+def _physical_damping(f, b, c_m) -> np.ndarray:
+    """`physical_damping` from the mount operators ``b`` and damper matrices ``c_m``."""
     n = f.n_modes
-    b = mount_operators(system)
-    c = np.zeros((n + 6, n + 6))
-    for bi, m in zip(b, system.mounts):
-        c += bi.T @ m.damping_matrix() @ bi
+    c = np.einsum("mia,mij,mjb->ab", b, c_m, b)
     c[:n, :n] += np.diag(2 * f.damping_ratio * f.omega * f.modal_mass)
     return c
 
@@ -135,15 +140,18 @@ def assemble(system: MountSystem, with_damping: bool = True) -> SystemMatrices:
     """
     f = system.foundation
     n = f.n_modes
+    k, r, u = _mount_arrays(system)  # once: shared by K, C and the output operators
+    b = relative_displacement_operator(r, u)
+    c_m = np.array([m.damping_matrix() for m in system.mounts])
     resp = np.zeros((len(system.response_points), 3, n + 6))
     for j, name in enumerate(system.response_points):
         resp[j, :, :n] = f.shape_at(name)
     return SystemMatrices(
         m=coupled_mass(system),
-        k=coupled_stiffness(system),
-        c=physical_damping(system) if with_damping else np.zeros((n + 6, n + 6)),
-        mount_b=mount_operators(system),
-        mount_k=np.array([m.stiffness_matrix() for m in system.mounts]),
-        mount_c=np.array([m.damping_matrix() for m in system.mounts]),
+        k=_coupled_stiffness(f, k, r, u),
+        c=_physical_damping(f, b, c_m) if with_damping else np.zeros((n + 6, n + 6)),
+        mount_b=b,
+        mount_k=k,
+        mount_c=c_m,
         response_phi=resp,
     )
