@@ -467,31 +467,18 @@ def _crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats,
         }
         cc["envelope_windows"] = int(mask.sum())
     if profile.is_constant and settings.start == "harmonic":
-        # steady state: complex amplitude of every component vs Eq. (14)
-        full = xc.order_track(
-            hist.time_s,
-            hist.phase,
-            hist.rpm,
-            hist.mount_force,
-            periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1),
-        )
-        ref = core.mount_force[..., :1]
-        amp = full.amplitude[..., :1]
-        err = np.abs(amp - ref).max(axis=(1, 2)) / np.sqrt(np.sum(np.abs(ref) ** 2, axis=(1, 2)))
-        cc["steady_max_rel_err"] = float(err.max())
+        # steady state: complex amplitude of every component vs Eq. (14), one window over the run
+        periods = max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1)
+
+        def steady_err(channels, ref):
+            amp = xc.order_track(hist.time_s, hist.phase, hist.rpm, channels, periods_per_window=periods).amplitude
+            ref = ref[..., :1]
+            err = np.abs(amp[..., :1] - ref).max(axis=(1, 2)) / np.sqrt(np.sum(np.abs(ref) ** 2, axis=(1, 2)))
+            return float(err.max())
+
+        cc["steady_max_rel_err"] = steady_err(hist.mount_force, core.mount_force)
         if system.response_points:
-            fr = xc.order_track(
-                hist.time_s,
-                hist.phase,
-                hist.rpm,
-                hist.response_disp,
-                periods_per_window=max(1, int(profile.duration_s * 2 * profile.max_rpm / 60) - 1),
-            )
-            r_ref = core.response_disp[..., :1]
-            r_err = np.abs(fr.amplitude[..., :1] - r_ref).max(axis=(1, 2)) / np.sqrt(
-                np.sum(np.abs(r_ref) ** 2, axis=(1, 2))
-            )
-            cc["steady_response_max_rel_err"] = float(r_err.max())
+            cc["steady_response_max_rel_err"] = steady_err(hist.response_disp, core.response_disp)
     if not is_nonlinear:
         f_ref, _ = _reference(system, unbalance, settings, profile, hist, x0, v0, mats)
         e = xc.rms_rel_error(
