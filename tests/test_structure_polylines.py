@@ -1,21 +1,13 @@
 """Frame drawing nodes of the reduced structure: `Foundation.polylines` from `reduce_structure`."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from simmount.structure import load_structure, reduce_structure
 from simmount.structure.eigen import lowest_modes
+from tests.test_structure_model import ATTACH, RESPONSE, STRUCTURE
 
-STRUCTURE = Path(__file__).resolve().parents[1] / "scenarios" / "jeep_structure.toml"
-# default scenario: engine CG (-0.30, 0, 0.70) m plus the paper's Table 3 initial mount offsets
-ATTACH = {
-    "mount1": np.array([-0.907, 0.0, 0.441]),
-    "mount2": np.array([-0.22, 0.2096, 0.545]),
-    "mount3": np.array([-0.22, -0.2325, 0.545]),
-}
-RESPONSE = {"passenger_centre": np.array([-1.50, 0.0, 1.05])}
 NAMED = (*ATTACH, *RESPONSE)
 
 
