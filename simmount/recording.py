@@ -460,33 +460,14 @@ class RunRecorder:
         rec = self.rec
         t_idx = self._indexes(env["time_s"], env["rpm"])
         f_idx = [rr.TimeColumn("rpm", sequence=np.round(env["frf_rpm"]).astype("int64"))]
-        for i, m in enumerate(self.system.mount_names):
-            rr.send_columns(
-                f"envelope/{m}/runup",
-                indexes=t_idx,
-                columns=rr.Scalars.columns(scalars=env["mount_envelope"][i]),
-                recording=rec,
-            )
-            rr.send_columns(
-                f"envelope/{m}/core",
-                indexes=f_idx,
-                columns=rr.Scalars.columns(scalars=env["frf_mount"][i]),
-                recording=rec,
-            )
+        series = [(f"envelope/{m}/runup", t_idx, env["mount_envelope"][i]) for i, m in enumerate(self.system.mount_names)]
+        series += [(f"envelope/{m}/core", f_idx, env["frf_mount"][i]) for i, m in enumerate(self.system.mount_names)]
         if env.get("response_envelope") is not None:
             for j, p in enumerate(self.system.response_points):
-                rr.send_columns(
-                    f"envelope/{p}/runup_uz",
-                    indexes=t_idx,
-                    columns=rr.Scalars.columns(scalars=env["response_envelope"][j]),
-                    recording=rec,
-                )
-                rr.send_columns(
-                    f"envelope/{p}/core_uz",
-                    indexes=f_idx,
-                    columns=rr.Scalars.columns(scalars=env["frf_response"][j]),
-                    recording=rec,
-                )
+                series.append((f"envelope/{p}/runup_uz", t_idx, env["response_envelope"][j]))
+                series.append((f"envelope/{p}/core_uz", f_idx, env["frf_response"][j]))
+        for path, idx, values in series:
+            rr.send_columns(path, indexes=idx, columns=rr.Scalars.columns(scalars=values), recording=rec)
 
     def finish(self, summary_md: str, complete: bool) -> None:
         """Write the summary, mark complete/incomplete and finalise the file (idempotent)."""
