@@ -39,7 +39,7 @@ def test_initial_design_is_feasible(scenario):
 def test_nelder_mead_cases_feasible_within_bounds(results):
     for p, r in results.values():
         assert r.feasible and r.reduction_pct > 0
-        x = np.array([r.final[k] for k in p.space.names])
+        x = p.space.from_dict(r.final)
         assert np.all(x >= p.space.lower) and np.all(x <= p.space.upper)  # bounds never left
 
 
@@ -66,14 +66,12 @@ def test_optimal_scenario_round_trip(tmp_path, scenario, results):
     from simmount.io.toml_write import dumps
     from simmount.optimize.cli_support import _rebase_paths
 
-    _, r = results[3]
-    d = _rebase_paths(optimal_scenario_dict(scenario, r), DEFAULT.parent, tmp_path)
+    p, r = results[3]
+    d = _rebase_paths(optimal_scenario_dict(scenario, p, r), DEFAULT.parent, tmp_path)
     path = tmp_path / "opt.toml"
     path.write_text(dumps(d))
     sc2 = load_scenario(path)
-    from simmount.optimize.cases import problem_mode_index
-
-    fb = problem_mode_index(sc2)
+    fb = build_problem(sc2, 3).space.front_bending_mode
     assert sc2.system.foundation.freq_hz[fb] == pytest.approx(r.final["f_fb"], rel=1e-12)
     out = subprocess.run([sys.executable, "-m", "simmount.cli", "frf", str(path), "--rpm", "600:1400:10", "--json"],
                          capture_output=True, text=True, timeout=300)

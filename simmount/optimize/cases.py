@@ -11,7 +11,7 @@ from ..io.scenario import Scenario
 from .objective import CASES, Problem, coupled_rz_max, evaluate
 from .problem import build_problem, search_settings
 from .search import SearchResult, global_search, nelder_mead
-from .variables import TABLE3
+from .variables import TABLE3, mount_geometry
 
 
 @dataclass(frozen=True)
@@ -108,16 +108,15 @@ def run_case(sc: Scenario, case: int, method: str = "nelder-mead", progress=None
     return problem, optimize_problem(problem, case, method, search_settings(sc), progress)
 
 
-def optimal_scenario_dict(sc: Scenario, result: OptimizationResult) -> dict:
+def optimal_scenario_dict(sc: Scenario, problem: Problem, result: OptimizationResult) -> dict:
     """The scenario's TOML data with the optimal design written into its mounts (and foundation)."""
     d = copy.deepcopy(sc.source)
     v = result.final
     names = [m.name for m in sc.system.mounts]
-    problem_mounts = sc.sections["optimize"].data.get("mounts", ["mount1", "mount2", "mount3"])
-    offsets = {1: [-v["x1"], 0.0, -v["z1"]], 2: [v["x2"], v["y2"], -v["b"]], 3: [v["x2"], -v["y3"], -v["b"]]}
-    for i, name in enumerate(problem_mounts, start=1):
+    offsets = mount_geometry(v)
+    for i, name in enumerate(problem.space.mount_names, start=1):
         m = d["mounts"][names.index(name)]
-        m["offset_m"] = [float(a) for a in offsets[i]]
+        m["offset_m"] = offsets[i].tolist()
         m["incline_deg"] = float(v[f"alpha{i}"])
         m["shape_factor"] = float(v[f"S{i}"])
         m["diameter_m"] = float(v[f"d{i}"])
@@ -128,19 +127,11 @@ def optimal_scenario_dict(sc: Scenario, result: OptimizationResult) -> dict:
             m.foundation_point: f.points[f.point_index(m.foundation_point)].tolist() for m in sc.system.mounts
         }
     if "f_fb" in v:
-        k = problem_mode_index(sc)
+        k = problem.space.front_bending_mode
         d["foundation"].setdefault("mode_freq_hz", {})[str(k + 1)] = float(v["f_fb"])
     d["name"] = f"{sc.name}-optimum-case{result.case}"
     d["description"] = f"optimum of case {result.case} ({CASES[result.case]}), {result.method}, from {sc.path.name}"
     return d
-
-
-def problem_mode_index(sc: Scenario) -> int:
-    """Index of case 3's free foundation mode in ``sc``."""
-    from .problem import front_bending_index
-
-    t = sc.sections["optimize"]
-    return front_bending_index(sc.system.foundation, t.data.get("front_bending_mode", "Front bending"), t)
 
 
 def table5_text(results) -> str:

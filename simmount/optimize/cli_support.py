@@ -36,9 +36,9 @@ def _rebase_paths(d: dict, src_dir: Path, dst_dir: Path) -> dict:
     return d
 
 
-def write_optimum(sc, result, logs="logs") -> Path:
+def write_optimum(sc, problem, result, logs="logs") -> Path:
     path = unique_path(logs, f"optimum-{sc.name}-case{result.case}", ".toml")
-    d = _rebase_paths(optimal_scenario_dict(sc, result), sc.path.parent, path.parent)
+    d = _rebase_paths(optimal_scenario_dict(sc, problem, result), sc.path.parent, path.parent)
     header = (f"Written by `simmount optimize --case {result.case} --method {result.method}` from {sc.path}.\n"
               f"|RZ|max {result.objective_initial_m:.4e} m -> {result.objective_final_m:.4e} m "
               f"({result.reduction_pct:.1f} % reduction), feasible: {result.feasible}.")
@@ -57,7 +57,7 @@ def optimize_command(sc, args) -> int:
             sys.stderr.write("\n")
         problems.append(p)
         results.append(r)
-    written = [write_optimum(sc, r) for r in results]
+    written = [write_optimum(sc, p, r) for p, r in zip(problems, results)]
     checks = []
     if args.check_time:
         from .timecheck import time_domain_check
@@ -102,14 +102,14 @@ def _plots(sc, problems, results) -> list:
     fine = np.arange(speed[0], speed[-1] + 0.25, 0.5)  # 0.5 rpm: resolves the 0.3 %-damped peaks for the eye
     curves = {"initial": response_amplitude(sc.system, sc.unbalance, fine, p0.response_point, resonances=False)[1]}
     for p, r in zip(problems, results):
-        s = apply_design(p.space, p.system, np.array([r.final[k] for k in p.space.names]))
+        s = apply_design(p.space, p.system, p.space.from_dict(r.final))
         curves[f"case {r.case} ({r.reduction_pct:.1f} %)"] = response_amplitude(s, sc.unbalance, fine, p.response_point,
                                                                                resonances=False)[1]
     tag = "-".join(str(r.case) for r in results)
     out = [plot_response_cases(fine, curves, unique_path("logs", f"optimize-{sc.name}-case{tag}-response", ".png"),
                                f"{sc.name}: passenger-compartment |z|, initial vs optimum (coupled model)")]
     last_p, last_r = problems[-1], results[-1]
-    s_opt = apply_design(last_p.space, last_p.system, np.array([last_r.final[k] for k in last_p.space.names]))
+    s_opt = apply_design(last_p.space, last_p.system, last_p.space.from_dict(last_r.final))
     wide = sc.speed_rpm
     out.append(plot_force_comparison(unbalance_response(sc.system, sc.unbalance, wide),
                                      unbalance_response(s_opt, sc.unbalance, wide),

@@ -64,7 +64,7 @@ def time_domain_check(problem: Problem, result: OptimizationResult, dwell_s: flo
 
     j = problem.system.response_points.index(problem.response_point)
     space = problem.space
-    designs = (("initial", space.initial), (f"case{result.case}", np.array([result.final[k] for k in space.names])))
+    designs = (("initial", space.initial), (f"case{result.case}", space.from_dict(result.final)))
     out = {"dwells": {}, "rrd": []}
     peaks, runup_peaks = [], []
     fine = np.arange(problem.speed_rpm[0], problem.speed_rpm[-1] + 0.25, 0.5)

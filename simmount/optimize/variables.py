@@ -82,6 +82,10 @@ class DesignSpace:
             v["S3"], v["d3"] = v["S2"], v["d2"]
         return {k: v[k] for k, _ in TABLE3 + (FOUNDATION_VARIABLE,) if k in v}
 
+    def from_dict(self, values: dict) -> np.ndarray:
+        """The free variables' vector from a dict such as `as_dict` returns."""
+        return np.array([values[k] for k in self.names], dtype=float)
+
     def with_foundation_frequency(self, bounds_hz, initial_hz, mode_index) -> DesignSpace:
         return replace(
             self, names=self.names + ("f_fb",), lower=np.append(self.lower, bounds_hz[0]),
