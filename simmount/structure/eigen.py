@@ -50,11 +50,17 @@ def lowest_modes(k, m, n_modes: int, sigma_hz: float = -1.0, method: str = "auto
         mc = sp.csc_matrix(m)
         lu = spla.splu((kc - sig * mc).tocsc())
         op = spla.LinearOperator(kc.shape, matvec=lu.solve, dtype=float)
-        lam, phi = spla.eigsh(kc, n_modes, mc, sigma=sig, which="LM", OPinv=op)
+        # a fixed start vector: ARPACK's default is random, which made the shapes (and all that
+        # uses them, e.g. an optimiser's path) differ at round-off from one process to the next
+        v0 = np.random.default_rng(0).standard_normal(n)
+        lam, phi = spla.eigsh(kc, n_modes, mc, sigma=sig, which="LM", OPinv=op, v0=v0)
         order = np.argsort(lam)
         lam, phi = lam[order], phi[:, order]
         # ARPACK returns M-orthonormal vectors already; renormalise against round-off.
         phi = phi / np.sqrt(np.einsum("ij,ij->j", phi, mc @ phi))
     else:
         raise ValueError(f"method must be 'auto', 'dense' or 'shift-invert', got {method!r}")
+    # sign convention: the largest component of each shape is positive (solver-independent)
+    big = np.abs(phi).argmax(axis=0)
+    phi = phi * np.sign(phi[big, np.arange(phi.shape[1])])
     return np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi), phi
