@@ -133,3 +133,29 @@ def test_element_mass_is_conserved():
     e = np.zeros(12)
     e[[2, 8]] = 1.0
     assert np.allclose(k @ e, 0.0)
+
+
+def test_batched_assembly_equals_element_by_element():
+    """assemble_beams (all elements at once) against global_matrices, one element at a time,
+    for members in every orientation, including near-vertical ones (other reference axis)."""
+    import scipy.sparse as sp
+
+    from simmount.structure.beam import global_matrices
+
+    rng = np.random.default_rng(3)
+    nodes = rng.normal(size=(7, 3))
+    nodes[6] = nodes[5] + np.array([0.01, 0.0, 1.0])  # near-vertical member
+    elements = np.array([(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 6), (0, 6)])
+    secs = [BeamSection(1e-3 * (1 + i), 2e-6 * (1 + i), 1e-6, 3e-6, nsm=2.0 * i) for i in range(len(elements))]
+    n = 6 * len(nodes)
+    k, m = assemble_beams(nodes, elements, secs, n)
+    k_ref, m_ref = np.zeros((n, n)), np.zeros((n, n))
+    for (a, b), sec in zip(elements, secs):
+        ke, me = global_matrices(nodes[a], nodes[b], sec)
+        d = np.concatenate([6 * a + np.arange(6), 6 * b + np.arange(6)])
+        k_ref[np.ix_(d, d)] += ke
+        m_ref[np.ix_(d, d)] += me
+    assert sp.issparse(k)
+    # same arithmetic up to summation order: round-off relative to the largest entry
+    assert np.abs(k.toarray() - k_ref).max() <= 1e-12 * np.abs(k_ref).max()
+    assert np.abs(m.toarray() - m_ref).max() <= 1e-12 * np.abs(m_ref).max()

@@ -146,8 +146,68 @@ def global_matrices(p1, p2, sec: BeamSection) -> tuple:
     return t.T @ k @ t, t.T @ m @ t
 
 
+def _bending_batch(c: np.ndarray, ll: np.ndarray, stiffness: bool) -> np.ndarray:
+    """`_bending_stiffness` (``c`` = EI) or `_bending_mass` (``c`` = mass) for many elements, shape (n, 4, 4)."""
+    one = np.ones_like(ll)
+    if stiffness:
+        a = np.array([[12 * one, 6 * ll, -12 * one, 6 * ll], [6 * ll, 4 * ll**2, -6 * ll, 2 * ll**2],
+                      [-12 * one, -6 * ll, 12 * one, -6 * ll], [6 * ll, 2 * ll**2, -6 * ll, 4 * ll**2]])
+        scale = c / ll**3
+    else:
+        a = np.array([[156 * one, 22 * ll, 54 * one, -13 * ll], [22 * ll, 4 * ll**2, 13 * ll, -3 * ll**2],
+                      [54 * one, 13 * ll, 156 * one, -22 * ll], [-13 * ll, -3 * ll**2, -22 * ll, 4 * ll**2]])
+        scale = c / 420.0
+    return np.moveaxis(a, -1, 0) * scale[:, None, None]
+
+
+def local_matrices_batch(lengths: np.ndarray, sections: list) -> tuple:
+    """`local_matrices` for many elements at once, each of shape (n_elem, 12, 12)."""
+    ll = np.asarray(lengths, float)
+    n = ll.size
+    e = np.array([s.e for s in sections])
+    g = np.array([s.g for s in sections])
+    area = np.array([s.area for s in sections])
+    i_y = np.array([s.i_y for s in sections])
+    i_z = np.array([s.i_z for s in sections])
+    j = np.array([s.j for s in sections])
+    rho = np.array([s.rho for s in sections])
+    mt = np.array([s.mass_per_length for s in sections]) * ll
+    k = np.zeros((n, 12, 12))
+    m = np.zeros((n, 12, 12))
+    bar = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    lumpbar = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6.0
+    ax, tx = np.ix_([0, 6], [0, 6]), np.ix_([3, 9], [3, 9])
+    k[(slice(None), *ax)] = (e * area / ll)[:, None, None] * bar
+    k[(slice(None), *tx)] = (g * j / ll)[:, None, None] * bar
+    m[(slice(None), *ax)] = mt[:, None, None] * lumpbar
+    m[(slice(None), *tx)] = (rho * (i_y + i_z) * ll)[:, None, None] * lumpbar
+    vv, ww = np.ix_(_V_DOFS, _V_DOFS), np.ix_(_W_DOFS, _W_DOFS)
+    sign = _W_SIGN[:, None] * _W_SIGN[None, :]
+    k[(slice(None), *vv)] = _bending_batch(e * i_z, ll, True)
+    k[(slice(None), *ww)] = _bending_batch(e * i_y, ll, True) * sign
+    mb = _bending_batch(mt, ll, False)
+    m[(slice(None), *vv)] = mb
+    m[(slice(None), *ww)] = mb * sign
+    return k, m
+
+
+def element_rotations(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+    """`element_rotation` (default reference) for many elements, shape (n_elem, 3, 3)."""
+    ex = np.asarray(p2, float) - np.asarray(p1, float)
+    lengths = np.linalg.norm(ex, axis=1)
+    ex = ex / lengths[:, None]
+    ref = np.where((np.abs(ex[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+    ey = np.cross(ref, ex)
+    ey /= np.linalg.norm(ey, axis=1)[:, None]
+    ez = np.cross(ex, ey)
+    return np.stack([ex, ey, ez], axis=1), lengths
+
+
 def assemble_beams(nodes: np.ndarray, elements: np.ndarray, sections: list, n_dof: int) -> tuple:
     """Assemble beam elements into sparse global matrices.
+
+    The element matrices are those of `global_matrices`, computed for all
+    elements at once.
 
     Parameters
     ----------
@@ -163,20 +223,22 @@ def assemble_beams(nodes: np.ndarray, elements: np.ndarray, sections: list, n_do
     -------
     k, m : scipy.sparse.csr_matrix, shape (n_dof, n_dof)
     """
-    rows, cols, kv, mv = [], [], [], []
-    for (a, b), sec in zip(elements, sections):
-        ke, me = global_matrices(nodes[a], nodes[b], sec)
-        dofs = np.concatenate([6 * a + np.arange(6), 6 * b + np.arange(6)])
-        rr, cc = np.meshgrid(dofs, dofs, indexing="ij")
-        rows.append(rr.ravel())
-        cols.append(cc.ravel())
-        kv.append(ke.ravel())
-        mv.append(me.ravel())
-    if not rows:
+    elements = np.asarray(elements, dtype=int).reshape(-1, 2)
+    if elements.shape[0] == 0:
         z = sp.csr_matrix((n_dof, n_dof))
         return z, z.copy()
-    r = np.concatenate(rows)
-    c = np.concatenate(cols)
-    k = sp.csr_matrix((np.concatenate(kv), (r, c)), shape=(n_dof, n_dof))
-    m = sp.csr_matrix((np.concatenate(mv), (r, c)), shape=(n_dof, n_dof))
+    lam, lengths = element_rotations(nodes[elements[:, 0]], nodes[elements[:, 1]])
+    kl, ml = local_matrices_batch(lengths, list(sections))
+    # T = blockdiag(λ, λ, λ, λ); K_global = Tᵀ K_local T, done blockwise
+    n = lam.shape[0]
+    t = np.zeros((n, 12, 12))
+    for b in range(4):
+        t[:, 3 * b:3 * b + 3, 3 * b:3 * b + 3] = lam
+    kg = np.einsum("nji,njk,nkl->nil", t, kl, t, optimize=True)
+    mg = np.einsum("nji,njk,nkl->nil", t, ml, t, optimize=True)
+    dofs = np.concatenate([6 * elements[:, :1] + np.arange(6), 6 * elements[:, 1:] + np.arange(6)], axis=1)
+    r = np.repeat(dofs, 12, axis=1).ravel()
+    c = np.tile(dofs, (1, 12)).ravel()
+    k = sp.csr_matrix((kg.ravel(), (r, c)), shape=(n_dof, n_dof))
+    m = sp.csr_matrix((mg.ravel(), (r, c)), shape=(n_dof, n_dof))
     return k, m
