@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import numpy as np
+import scipy.linalg
 import pytest
 
 from simmount.errors import InputError
@@ -43,7 +44,8 @@ def rigid_translation(fe, d):
 
 
 def test_total_mass_is_conserved(fe, params):
-    # independent sum: beams (ρA + nsm) × length per element, plus the three rigid bodies
+    # independent sum: beams (ρA + nsm) × length per element, the three rigid bodies
+    # and the components lumped on the frame
     beam_mass = 0.0
     p = params.frame
     sec_of = {"rail_front": p.rail_front, "rail_mid": p.rail_mid, "rail_rear": p.rail_rear, "bracket": p.bracket}
@@ -56,6 +58,8 @@ def test_total_mass_is_conserved(fe, params):
             sec = sec_of[g]
         beam_mass += sec.mass_per_length * length
     expected = beam_mass + params.body.mass + params.front_axle.mass + params.rear_axle.mass
+    assert p.point_masses  # the default structure carries some (steering box, fuel tank)
+    expected += sum(pm.mass for pm in p.point_masses)
     for d in range(3):
         u = rigid_translation(fe, d)
         # exact up to round-off: consistent mass matrices integrate ρA exactly
@@ -65,8 +69,10 @@ def test_total_mass_is_conserved(fe, params):
 def test_six_rigid_body_modes_without_tyres(fe):
     free = fe.without_ground()
     f, _ = lowest_modes(free.k, free.m, 8, method="dense")
-    # six zero eigenvalues to round-off (1e-3 Hz ≪ the 7th mode, the body roll on its mounts)
-    assert np.all(f[:6] < 1e-3)
+    # six zero eigenvalues to round-off: a dense solve resolves λ to about ε λ_max,
+    # i.e. f ≈ √(ε λ_max) / 2π (≈ 0.01 Hz here, ≪ the 7th mode, the body on its mounts)
+    lam_max = scipy.linalg.eigh(free.k.toarray(), free.m.toarray(), eigvals_only=True)[-1]
+    assert np.all(f[:6] < np.sqrt(np.finfo(float).eps * lam_max) / (2 * np.pi))
     assert f[6] > 0.5
     # and rigid motions are stress free
     for d in range(3):
@@ -106,6 +112,7 @@ def test_mesh_refinement_converges(params):
         (("mass_kg = 1000.0", "mass_kg = -5.0"), "body.mass_kg"),
         (("rail_z_m = 0.50", "rail_z_m = \"high\""), "frame.rail_z_m"),
         (("[model]", "[model]\nbogus = 1"), "model.bogus"),
+        (("y_m = -0.43", "y_m = -0.90"), "frame.point_mass[1].y_m"),
     ],
 )
 def test_bad_input_names_file_and_field(tmp_path, edit, field):

@@ -11,6 +11,8 @@ Components and DOFs
   frame node by one stiff bracket beam (or is that node when they coincide).
 * Body (passenger compartment) and the two axles: rigid bodies, 6 DOFs each at
   their CG, appended after the frame DOFs.
+* Components carried by the frame at one place (``point_masses``: steering
+  box, fuel tank): translational mass at the nearest frame node.
 * Springs (zero-length, diagonal in vehicle axes): body mounts between rail
   nodes and the body, suspension springs between rail nodes and the axles,
   tyres between the axles' contact patches and ground, anti-roll bars and
@@ -161,6 +163,7 @@ def _stations(params: StructureParams, attach_points: np.ndarray) -> np.ndarray:
     xs = [f.x_front, f.x_rear, *f.zone_x, *(x for x, _ in f.cross_members), *params.body.mount_x,
           params.front_axle.x, params.rear_axle.x]
     xs += [x for x in attach_points[:, 0] if f.x_rear < x < f.x_front]
+    xs += [pm.x for pm in f.point_masses]
     xs = np.unique(np.round(np.asarray(xs, float), 9))[::-1]
     return xs
 
@@ -258,8 +261,12 @@ def build_structure(params: StructureParams, attach_points: dict, response_point
     elements = np.array(elements, dtype=int).reshape(-1, 2)
     kb, mb = assemble_beams(all_nodes, elements, sections, n)
 
-    # rigid-body masses
+    # rigid-body masses, and components lumped at frame nodes
     mr = sp.lil_matrix((n, n))
+    for pm in f.point_masses:
+        j = int(np.argmin(np.linalg.norm(frame_nodes[:, :2] - [pm.x, pm.y], axis=1)))
+        for d in range(3):
+            mr[6 * j + d, 6 * j + d] += pm.mass
     for dofs, mass, inertia in ((body, params.body.mass, params.body.inertia()),
                                 (fax, params.front_axle.mass, params.front_axle.inertia()),
                                 (rax, params.rear_axle.mass, params.rear_axle.inertia())):

@@ -40,6 +40,9 @@ class FrameParams:
         Engine-mount brackets (attach point to nearest frame node).
     elements_per_member : int
         Beam elements between consecutive frame stations (mesh density).
+    point_masses : tuple of PointMass
+        Components carried by the frame at one place (steering box, fuel tank):
+        translational mass lumped at the frame node nearest their (x, y).
     """
 
     rail_half_spacing: float
@@ -53,6 +56,26 @@ class FrameParams:
     cross_members: tuple
     bracket: BeamSection
     elements_per_member: int = 4
+    point_masses: tuple = ()
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A component lumped at one frame node.
+
+    Attributes
+    ----------
+    name : str
+    x, y : float
+        Where it hangs on the frame [m], vehicle axes.
+    mass : float
+        [kg]
+    """
+
+    name: str
+    x: float
+    y: float
+    mass: float
 
 
 @dataclass(frozen=True)
@@ -230,8 +253,18 @@ def parse_structure(top: Table) -> StructureParams:
         if not (x_rear - 1e-9 <= xc <= x_front + 1e-9):
             raise c.error("x_m", f"is {xc:g}, outside the rails", f"a position in [{x_rear}, {x_front}]")
         cms.append((xc, _section(_Stripped(c, "x_m"), material)))
+    half = ft.float("rail_half_spacing_m", positive=True)
+    pms = []
+    for c in (ft.tables("point_mass") if ft.has("point_mass") else []):
+        pm = PointMass(c.str("name"), c.float("x_m"), c.float("y_m"), c.float("mass_kg", positive=True))
+        if not (x_rear - 1e-9 <= pm.x <= x_front + 1e-9):
+            raise c.error("x_m", f"is {pm.x:g}, outside the rails", f"a position in [{x_rear}, {x_front}]")
+        if abs(pm.y) > half + 1e-9:
+            raise c.error("y_m", f"is {pm.y:g}, outside the frame", f"|y| <= rail_half_spacing_m = {half:g}")
+        c.done()
+        pms.append(pm)
     frame = FrameParams(
-        rail_half_spacing=ft.float("rail_half_spacing_m", positive=True),
+        rail_half_spacing=half,
         rail_z=ft.float("rail_z_m", positive=True),
         x_front=x_front,
         x_rear=x_rear,
@@ -242,6 +275,7 @@ def parse_structure(top: Table) -> StructureParams:
         cross_members=tuple(cms),
         bracket=_section(ft.table("bracket"), material),
         elements_per_member=n_el,
+        point_masses=tuple(pms),
     )
     ft.done()
 
