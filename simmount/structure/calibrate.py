@@ -99,10 +99,31 @@ def get_knob(p: StructureParams, knob) -> float:
     return float(v[idx]) if idx is not None else float(v)
 
 
+def _split(part: str) -> tuple:
+    """``"cross_member[2]"`` → ("cross_members", 2); ``"rail_front"`` → ("rail_front", None)."""
+    m = re.fullmatch(r"(\w+)\[(\d+)\]", part)
+    return (m.group(1) + "s", int(m.group(2))) if m else (part, None)
+
+
+def _child(obj, part):
+    name, i = _split(part)
+    v = getattr(obj, name)
+    return v if i is None else v[i][1]  # cross_members hold (x, BeamSection)
+
+
+def _with_child(obj, part, new):
+    name, i = _split(part)
+    if i is None:
+        return replace(obj, **{name: new})
+    items = list(getattr(obj, name))
+    items[i] = (items[i][0], new)
+    return replace(obj, **{name: tuple(items)})
+
+
 def _owner(p, sec):
     obj = p
     for part in sec.split("."):
-        obj = getattr(obj, part)
+        obj = _child(obj, part)
     return obj
 
 
@@ -113,7 +134,7 @@ def set_knobs(p: StructureParams, values) -> StructureParams:
         parts = sec.split(".")
         chain = [p]
         for part in parts:
-            chain.append(getattr(chain[-1], part))
+            chain.append(_child(chain[-1], part))
         attr = _FIELD[key]
         if idx is None:
             new = replace(chain[-1], **{attr: float(v)})
@@ -122,7 +143,7 @@ def set_knobs(p: StructureParams, values) -> StructureParams:
             arr[idx] = v
             new = replace(chain[-1], **{attr: arr})
         for parent, part in zip(reversed(chain[:-1]), reversed(parts)):
-            new = replace(parent, **{part: new})
+            new = _with_child(parent, part, new)
         p = new
     return p
 
@@ -215,10 +236,15 @@ def write_knobs(path, p: StructureParams) -> None:
         obj = _owner(p, sec)
         wanted[(sec, key)] = np.asarray(getattr(obj, _FIELD[key]), float) if idx is not None else get_knob(p, knob)
     out = []
+    seen = {}  # array-of-tables headers seen so far ([[frame.cross_member]] → frame.cross_member[i])
     for line in lines:
-        m = re.match(r"\s*\[+([^\]]+)\]+", line)
+        m = re.match(r"\s*(\[+)([^\]]+)\]+", line)
         if m:
-            section = m.group(1).strip()
+            section = m.group(2).strip()
+            if m.group(1) == "[[":
+                seen[section] = seen.get(section, -1) + 1
+                head, _, last = section.rpartition(".")
+                section = f"{head}.{last}[{seen[section]}]" if head else f"{last}[{seen[section]}]"
         m = re.match(r"(\s*)([A-Za-z0-9_]+)(\s*=\s*)([^#\n]*?)(\s*)(#.*)?$", line.rstrip("\n"))
         if m and (section, m.group(2)) in wanted:
             v = wanted[(section, m.group(2))]
