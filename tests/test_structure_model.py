@@ -3,8 +3,8 @@
 from pathlib import Path
 
 import numpy as np
-import scipy.linalg
 import pytest
+import scipy.linalg
 
 from simmount.errors import InputError
 from simmount.structure import load_structure
@@ -58,7 +58,6 @@ def test_total_mass_is_conserved(fe, params):
             sec = sec_of[g]
         beam_mass += sec.mass_per_length * length
     expected = beam_mass + params.body.mass + params.front_axle.mass + params.rear_axle.mass
-    assert p.point_masses  # the default structure carries some (steering box, fuel tank)
     expected += sum(pm.mass for pm in p.point_masses)
     for d in range(3):
         u = rigid_translation(fe, d)
@@ -106,13 +105,40 @@ def test_mesh_refinement_converges(params):
     assert d2 < d1 / 4
 
 
+POINT_MASS = """[[frame.point_mass]]
+name = "steering_box"
+x_m = 0.0
+y_m = 0.43
+mass_kg = 12.0
+
+"""
+
+
+def test_point_masses_add_their_mass_at_the_nearest_frame_node(tmp_path, fe):
+    path = tmp_path / "with_mass.toml"
+    path.write_text(STRUCTURE.read_text().replace("[body]", POINT_MASS + "[body]", 1))
+    heavy = load_structure(path, ATTACH, RESPONSE)
+    (pm,) = heavy.params.frame.point_masses
+    assert (pm.name, pm.x, pm.y, pm.mass) == ("steering_box", 0.0, 0.43, 12.0)
+    node = int(np.argmin(np.linalg.norm(heavy.nodes[:, :2] - [0.0, 0.43], axis=1)))
+    np.testing.assert_allclose(heavy.nodes[node, :2], [0.0, 0.43], atol=1e-12)  # a rail station exists there
+    dm = (heavy.m - fe.m).tocsr()
+    dm.eliminate_zeros()
+    dm = dm.tocoo()
+    # exactly 12 kg on the three translations of that node, nothing else changes
+    assert sorted(zip(dm.row.tolist(), dm.col.tolist())) == [(6 * node + d, 6 * node + d) for d in range(3)]
+    np.testing.assert_allclose(dm.data, 12.0, rtol=1e-12)
+
+
 @pytest.mark.parametrize(
     "edit, field",
     [
         (("mass_kg = 1000.0", "mass_kg = -5.0"), "body.mass_kg"),
         (("rail_z_m = 0.50", "rail_z_m = \"high\""), "frame.rail_z_m"),
         (("[model]", "[model]\nbogus = 1"), "model.bogus"),
-        (("y_m = -0.43", "y_m = -0.90"), "frame.point_mass[1].y_m"),
+        (("[body]", POINT_MASS.replace("y_m = 0.43", "y_m = 0.90") + "[body]"), "frame.point_mass[0].y_m"),
+        (("[body]", POINT_MASS.replace("mass_kg = 12.0", "mass_kg = 12.0\nmass_lb = 26.5") + "[body]"),
+         "frame.point_mass[0].mass_lb"),
     ],
 )
 def test_bad_input_names_file_and_field(tmp_path, edit, field):

@@ -99,31 +99,10 @@ def get_knob(p: StructureParams, knob) -> float:
     return float(v[idx]) if idx is not None else float(v)
 
 
-def _split(part: str) -> tuple:
-    """``"cross_member[2]"`` → ("cross_members", 2); ``"rail_front"`` → ("rail_front", None)."""
-    m = re.fullmatch(r"(\w+)\[(\d+)\]", part)
-    return (m.group(1) + "s", int(m.group(2))) if m else (part, None)
-
-
-def _child(obj, part):
-    name, i = _split(part)
-    v = getattr(obj, name)
-    return v if i is None else v[i][1]  # cross_members hold (x, BeamSection)
-
-
-def _with_child(obj, part, new):
-    name, i = _split(part)
-    if i is None:
-        return replace(obj, **{name: new})
-    items = list(getattr(obj, name))
-    items[i] = (items[i][0], new)
-    return replace(obj, **{name: tuple(items)})
-
-
 def _owner(p, sec):
     obj = p
     for part in sec.split("."):
-        obj = _child(obj, part)
+        obj = getattr(obj, part)
     return obj
 
 
@@ -134,7 +113,7 @@ def set_knobs(p: StructureParams, values) -> StructureParams:
         parts = sec.split(".")
         chain = [p]
         for part in parts:
-            chain.append(_child(chain[-1], part))
+            chain.append(getattr(chain[-1], part))
         attr = _FIELD[key]
         if idx is None:
             new = replace(chain[-1], **{attr: float(v)})
@@ -143,7 +122,7 @@ def set_knobs(p: StructureParams, values) -> StructureParams:
             arr[idx] = v
             new = replace(chain[-1], **{attr: arr})
         for parent, part in zip(reversed(chain[:-1]), reversed(parts)):
-            new = _with_child(parent, part, new)
+            new = replace(parent, **{part: new})
         p = new
     return p
 
@@ -168,50 +147,82 @@ def residuals(p: StructureParams, rows=None) -> np.ndarray:
     return np.array(r1 + r2)
 
 
+class _StageCost:
+    """Sum of squared residuals with only the ``free`` knobs varied (picklable, for parallel DE)."""
+
+    def __init__(self, p, x_base, free, rows):
+        self.p, self.x_base, self.free, self.rows = p, x_base, free, rows
+
+    def residuals(self, z):
+        xx = self.x_base.copy()
+        xx[self.free] = z
+        r = residuals(set_knobs(self.p, np.exp(xx)), None)
+        if self.rows is None:
+            return r
+        return r.reshape(-1, len(TABLE1))[:, self.rows].ravel()  # (ln error, type) blocks
+
+    def __call__(self, z):
+        return float(np.sum(self.residuals(z) ** 2))
+
+
 def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verbose: bool = True,
-              local: float | None = None) -> StructureParams:
+              local: float | None = None, popsize: int = 8, workers: int = 1,
+              stages: tuple = ("A", "B", "AB"), only_rows=None) -> StructureParams:
     """Fit `KNOBS` to Table 1. Returns the calibrated parameters.
 
     Default: two staged global searches and a joint polish (from the priors).
     ``local=F``: one joint differential-evolution search within a factor F of the
     current values (and the global bounds), then the polish — a refinement of an
-    earlier calibration.
+    earlier calibration. ``stages`` picks stages of the default search ("B" alone:
+    refit the frame to modes 11–24, keeping the suspension). ``only_rows``
+    (indices into `TABLE1`) fits those rows alone, e.g. to ask whether some
+    modes can be matched at all within the knobs' bounds. ``workers`` > 1
+    evaluates each DE generation in parallel processes (deferred updating).
     """
     lo = np.log([k[3] for k in KNOBS])
     hi = np.log([k[4] for k in KNOBS])
     x = np.log(np.clip([max(get_knob(p, k), 1e-9) for k in KNOBS], np.exp(lo) * 1.0001, np.exp(hi) * 0.9999))
-    stages = (("A", list(range(10))), ("B", list(range(10, len(TABLE1)))), ("AB", None))
+    all_stages = {"A": list(range(10)), "B": list(range(10, len(TABLE1))), "AB": None}
+    if only_rows is not None:
+        only = sorted(set(only_rows))
+        all_stages = {k: only if v is None else [i for i in v if i in only] for k, v in all_stages.items()}
+    stages = tuple((name, all_stages[name]) for name in stages if all_stages[name] != [])
     if local is not None:
         lo = np.maximum(lo, x - np.log(local))
         hi = np.minimum(hi, x + np.log(local))
         stages = (("AB*", None),)
-    best = {"cost": float(np.sum(residuals(set_knobs(p, np.exp(x))) ** 2)), "x": x.copy()}
+    full = _StageCost(p, x, list(range(len(KNOBS))), None if only_rows is None else sorted(set(only_rows)))
+    best = {"cost": full(x), "x": x.copy()}
+
+    def keep(xx):  # the best full-table point seen by any stage
+        c = full(xx)
+        if c < best["cost"]:
+            best["cost"], best["x"] = c, xx.copy()
+
     for name, rows in stages:
         free = [i for i, k in enumerate(KNOBS) if k[5] in name.rstrip("*")]
-
-        def fun(z, free=free, rows=rows):
-            xx = best["x"].copy()
-            xx[free] = z
-            r = residuals(set_knobs(p, np.exp(xx)), None)
-            cost = float(np.sum(r**2))
-            if cost < best["cost"]:  # keep the best full-table point seen by any stage
-                best["cost"], best["x"] = cost, xx
-            if rows is None:
-                return r
-            return r[np.concatenate([rows, np.asarray(rows) + len(TABLE1)])]
-
         x = best["x"].copy()
+        cost = _StageCost(p, x, free, rows)
         t0 = time.time()
         if name in ("A", "B", "AB*"):
             # mode types switch discretely with the frame sections: a global, derivative-free search first
             de = scipy.optimize.differential_evolution(
-                lambda z: float(np.sum(fun(z) ** 2)), list(zip(lo[free], hi[free])), x0=x[free],
-                popsize=8, maxiter=de_maxiter, tol=1e-6, seed=1, polish=False)
+                cost, list(zip(lo[free], hi[free])), x0=x[free], popsize=popsize, maxiter=de_maxiter, tol=1e-6,
+                seed=1, polish=False, workers=workers, updating="deferred" if workers != 1 else "immediate")
             x[free] = de.x
+            keep(x)
             if verbose:
                 print(f"stage {name} (differential evolution): cost {de.fun / 2:.4g}, {de.nfev} evaluations, "
                       f"{time.time() - t0:.0f} s", file=sys.stderr)
             t0 = time.time()
+        cost = _StageCost(p, x, free, rows)
+
+        def fun(z, cost=cost, x=x, free=free):
+            xx = x.copy()
+            xx[free] = z
+            keep(xx)
+            return cost.residuals(z)
+
         sol = scipy.optimize.least_squares(fun, x[free], bounds=(lo[free], hi[free]), diff_step=0.02,
                                            max_nfev=max_nfev, x_scale=1.0)
         if verbose:
@@ -236,15 +247,10 @@ def write_knobs(path, p: StructureParams) -> None:
         obj = _owner(p, sec)
         wanted[(sec, key)] = np.asarray(getattr(obj, _FIELD[key]), float) if idx is not None else get_knob(p, knob)
     out = []
-    seen = {}  # array-of-tables headers seen so far ([[frame.cross_member]] → frame.cross_member[i])
     for line in lines:
-        m = re.match(r"\s*(\[+)([^\]]+)\]+", line)
+        m = re.match(r"\s*\[+([^\]]+)\]+", line)
         if m:
-            section = m.group(2).strip()
-            if m.group(1) == "[[":
-                seen[section] = seen.get(section, -1) + 1
-                head, _, last = section.rpartition(".")
-                section = f"{head}.{last}[{seen[section]}]" if head else f"{last}[{seen[section]}]"
+            section = m.group(1).strip()
         m = re.match(r"(\s*)([A-Za-z0-9_]+)(\s*=\s*)([^#\n]*?)(\s*)(#.*)?$", line.rstrip("\n"))
         if m and (section, m.group(2)) in wanted:
             v = wanted[(section, m.group(2))]
@@ -255,6 +261,17 @@ def write_knobs(path, p: StructureParams) -> None:
     Path(path).write_text("".join(out))
 
 
+def _rows(text):
+    """Paper mode numbers "1,2,3" → indices into `TABLE1` (None: all)."""
+    if text is None:
+        return None
+    numbers = [t[0] for t in TABLE1]
+    try:
+        return [numbers.index(int(n)) for n in text.split(",")]
+    except ValueError:
+        raise SystemExit(f"--rows: expected Table 1 mode numbers from {numbers}, got {text!r}") from None
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m simmount.structure.calibrate", description=__doc__.split("\n")[0])
     ap.add_argument("--structure", default=str(Path(__file__).resolve().parents[2] / "scenarios" / "jeep_structure.toml"))
@@ -263,11 +280,18 @@ def main(argv=None) -> int:
     ap.add_argument("--de-maxiter", type=int, default=25, help="generations of each global search")
     ap.add_argument("--local", type=float, default=None, metavar="F",
                     help="refine the file's values: one joint search within a factor F of them")
+    ap.add_argument("--stages", default="A,B,AB",
+                    help="stages of the default search, comma separated (A: suspension, B: frame, AB: joint polish)")
+    ap.add_argument("--rows", default=None, metavar="N,N,...",
+                    help="fit only these Table 1 modes (paper mode numbers), e.g. 1,2,3,4,5")
+    ap.add_argument("--popsize", type=int, default=8, help="differential-evolution population per knob")
+    ap.add_argument("--workers", type=int, default=1, help="parallel processes for the global searches")
     args = ap.parse_args(argv)
     from .report import format_table1, table1_rows
 
     p = read_structure_params(args.structure)
-    p = calibrate(p, args.max_nfev, args.de_maxiter, local=args.local)
+    p = calibrate(p, args.max_nfev, args.de_maxiter, local=args.local, popsize=args.popsize, workers=args.workers,
+                  stages=tuple(args.stages.split(",")), only_rows=_rows(args.rows))
     fe = build_structure(p, DEFAULT_ATTACH_POINTS, DEFAULT_RESPONSE_POINTS)
     print(format_table1(table1_rows(fe)))
     for knob in KNOBS:
