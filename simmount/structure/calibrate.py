@@ -67,23 +67,18 @@ KNOBS = (
     ("body", "radius_of_gyration_m", 0, 0.45, 0.80, "A"),
     ("body", "radius_of_gyration_m", 1, 0.70, 1.40, "A"),
     ("body", "radius_of_gyration_m", 2, 0.80, 1.50, "A"),
-    # vertical bending from a 70 mm deep channel (3e-7 m^4) to a 200 mm box (2e-5)
-    ("frame.rail_front", "i_y_m4", None, 3.0e-7, 2.0e-5, "B"),
-    ("frame.rail_mid", "i_y_m4", None, 3.0e-7, 2.0e-5, "B"),
-    ("frame.rail_rear", "i_y_m4", None, 3.0e-7, 2.0e-5, "B"),
-    # torsion from a partly boxed channel (2e-8; an open 150x60x3 channel has 2.4e-9) to a closed box
-    ("frame.rail_front", "j_m4", None, 2.0e-8, 2.0e-5, "B"),
-    ("frame.rail_mid", "j_m4", None, 2.0e-8, 2.0e-5, "B"),
-    ("frame.rail_rear", "j_m4", None, 2.0e-8, 2.0e-5, "B"),
+    ("frame.rail_front", "i_y_m4", None, 5.0e-7, 2.0e-5, "B"),
+    ("frame.rail_mid", "i_y_m4", None, 5.0e-7, 2.0e-5, "B"),
+    ("frame.rail_rear", "i_y_m4", None, 5.0e-7, 2.0e-5, "B"),
+    ("frame.rail_front", "j_m4", None, 2.0e-7, 2.0e-5, "B"),
+    ("frame.rail_mid", "j_m4", None, 2.0e-7, 2.0e-5, "B"),
+    ("frame.rail_rear", "j_m4", None, 2.0e-7, 2.0e-5, "B"),
     ("frame.rail_front", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
     ("frame.rail_front", "nsm_kg_per_m", None, 2.0, 60.0, "B"),
     ("frame.rail_rear", "nsm_kg_per_m", None, 2.0, 60.0, "B"),
     ("frame.rail_mid", "nsm_kg_per_m", None, 2.0, 40.0, "B"),
     ("frame.rail_mid", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
     ("frame.rail_rear", "i_z_m4", None, 2.0e-7, 1.0e-5, "B"),
-    # cross-members: vertical bending and torsion of each (with the rails they set the frame's torsion)
-    *((f"frame.cross_member[{i}]", key, None, lo, 1.0e-5, "B")
-      for i in range(6) for key, lo in (("i_y_m4", 1.0e-7), ("j_m4", 5.0e-8))),
 )
 
 _FIELD = {  # TOML key -> dataclass attribute
@@ -104,31 +99,10 @@ def get_knob(p: StructureParams, knob) -> float:
     return float(v[idx]) if idx is not None else float(v)
 
 
-def _split(part: str) -> tuple:
-    """``"cross_member[2]"`` → ("cross_members", 2); ``"rail_front"`` → ("rail_front", None)."""
-    m = re.fullmatch(r"(\w+)\[(\d+)\]", part)
-    return (m.group(1) + "s", int(m.group(2))) if m else (part, None)
-
-
-def _child(obj, part):
-    name, i = _split(part)
-    v = getattr(obj, name)
-    return v if i is None else v[i][1]  # cross_members hold (x, BeamSection)
-
-
-def _with_child(obj, part, new):
-    name, i = _split(part)
-    if i is None:
-        return replace(obj, **{name: new})
-    items = list(getattr(obj, name))
-    items[i] = (items[i][0], new)
-    return replace(obj, **{name: tuple(items)})
-
-
 def _owner(p, sec):
     obj = p
     for part in sec.split("."):
-        obj = _child(obj, part)
+        obj = getattr(obj, part)
     return obj
 
 
@@ -139,7 +113,7 @@ def set_knobs(p: StructureParams, values) -> StructureParams:
         parts = sec.split(".")
         chain = [p]
         for part in parts:
-            chain.append(_child(chain[-1], part))
+            chain.append(getattr(chain[-1], part))
         attr = _FIELD[key]
         if idx is None:
             new = replace(chain[-1], **{attr: float(v)})
@@ -148,7 +122,7 @@ def set_knobs(p: StructureParams, values) -> StructureParams:
             arr[idx] = v
             new = replace(chain[-1], **{attr: arr})
         for parent, part in zip(reversed(chain[:-1]), reversed(parts)):
-            new = _with_child(parent, part, new)
+            new = replace(parent, **{part: new})
         p = new
     return p
 
@@ -273,15 +247,10 @@ def write_knobs(path, p: StructureParams) -> None:
         obj = _owner(p, sec)
         wanted[(sec, key)] = np.asarray(getattr(obj, _FIELD[key]), float) if idx is not None else get_knob(p, knob)
     out = []
-    seen = {}  # array-of-tables headers seen so far ([[frame.cross_member]] → frame.cross_member[i])
     for line in lines:
-        m = re.match(r"\s*(\[+)([^\]]+)\]+", line)
+        m = re.match(r"\s*\[+([^\]]+)\]+", line)
         if m:
-            section = m.group(2).strip()
-            if m.group(1) == "[[":
-                seen[section] = seen.get(section, -1) + 1
-                head, _, last = section.rpartition(".")
-                section = f"{head}.{last}[{seen[section]}]" if head else f"{last}[{seen[section]}]"
+            section = m.group(1).strip()
         m = re.match(r"(\s*)([A-Za-z0-9_]+)(\s*=\s*)([^#\n]*?)(\s*)(#.*)?$", line.rstrip("\n"))
         if m and (section, m.group(2)) in wanted:
             v = wanted[(section, m.group(2))]
