@@ -167,14 +167,16 @@ class _StageCost:
 
 def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verbose: bool = True,
               local: float | None = None, popsize: int = 8, workers: int = 1,
-              stages: tuple = ("A", "B", "AB"), only_rows=None) -> StructureParams:
+              stages: tuple | None = None, only_rows=None) -> StructureParams:
     """Fit `KNOBS` to Table 1. Returns the calibrated parameters.
 
     Default: two staged global searches and a joint polish (from the priors).
     ``local=F``: one joint differential-evolution search within a factor F of the
     current values (and the global bounds), then the polish — a refinement of an
-    earlier calibration. ``stages`` picks stages of the default search ("B" alone:
-    refit the frame to modes 11–24, keeping the suspension). ``only_rows``
+    earlier calibration. ``stages`` picks the stages instead: "A" (suspension,
+    body and axle knobs on modes 1–10) and "B" (frame knobs on modes 11–24)
+    are each a DE search and a polish, "AB" a joint polish, "AB*" a joint DE
+    search and polish; with ``local`` they search within the factor F. ``only_rows``
     (indices into `TABLE1`) fits those rows alone, e.g. to ask whether some
     modes can be matched at all within the knobs' bounds. ``workers`` > 1
     evaluates each DE generation in parallel processes (deferred updating).
@@ -182,7 +184,9 @@ def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verb
     lo = np.log([k[3] for k in KNOBS])
     hi = np.log([k[4] for k in KNOBS])
     x = np.log(np.clip([max(get_knob(p, k), 1e-9) for k in KNOBS], np.exp(lo) * 1.0001, np.exp(hi) * 0.9999))
-    all_stages = {"A": list(range(10)), "B": list(range(10, len(TABLE1))), "AB": None}
+    all_stages = {"A": list(range(10)), "B": list(range(10, len(TABLE1))), "AB": None, "AB*": None}
+    if stages is None:
+        stages = ("A", "B", "AB") if local is None else ("AB*",)
     if only_rows is not None:
         only = sorted(set(only_rows))
         all_stages = {k: only if v is None else [i for i in v if i in only] for k, v in all_stages.items()}
@@ -190,7 +194,6 @@ def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verb
     if local is not None:
         lo = np.maximum(lo, x - np.log(local))
         hi = np.minimum(hi, x + np.log(local))
-        stages = (("AB*", None),)
     full = _StageCost(p, x, list(range(len(KNOBS))), None if only_rows is None else sorted(set(only_rows)))
     best = {"cost": full(x), "x": x.copy()}
 
@@ -272,6 +275,16 @@ def _rows(text):
         raise SystemExit(f"--rows: expected Table 1 mode numbers from {numbers}, got {text!r}") from None
 
 
+def _stages(text):
+    if text is None:
+        return None
+    names = tuple(text.split(","))
+    bad = [n for n in names if n not in ("A", "B", "AB", "AB*")]
+    if bad:
+        raise SystemExit(f"--stages: expected names from A, B, AB, AB*, got {', '.join(bad)}")
+    return names
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m simmount.structure.calibrate", description=__doc__.split("\n")[0])
     ap.add_argument("--structure", default=str(Path(__file__).resolve().parents[2] / "scenarios" / "jeep_structure.toml"))
@@ -280,8 +293,9 @@ def main(argv=None) -> int:
     ap.add_argument("--de-maxiter", type=int, default=25, help="generations of each global search")
     ap.add_argument("--local", type=float, default=None, metavar="F",
                     help="refine the file's values: one joint search within a factor F of them")
-    ap.add_argument("--stages", default="A,B,AB",
-                    help="stages of the default search, comma separated (A: suspension, B: frame, AB: joint polish)")
+    ap.add_argument("--stages", default=None,
+                    help="comma separated: A (suspension), B (frame), AB (joint polish), AB* (joint search); "
+                         "default A,B,AB, or AB* with --local")
     ap.add_argument("--rows", default=None, metavar="N,N,...",
                     help="fit only these Table 1 modes (paper mode numbers), e.g. 1,2,3,4,5")
     ap.add_argument("--popsize", type=int, default=8, help="differential-evolution population per knob")
@@ -291,7 +305,7 @@ def main(argv=None) -> int:
 
     p = read_structure_params(args.structure)
     p = calibrate(p, args.max_nfev, args.de_maxiter, local=args.local, popsize=args.popsize, workers=args.workers,
-                  stages=tuple(args.stages.split(",")), only_rows=_rows(args.rows))
+                  stages=_stages(args.stages), only_rows=_rows(args.rows))
     fe = build_structure(p, DEFAULT_ATTACH_POINTS, DEFAULT_RESPONSE_POINTS)
     print(format_table1(table1_rows(fe)))
     for knob in KNOBS:
