@@ -173,7 +173,9 @@ def test_table1_rows_cover_the_paper():
 # reaches (rounded up), so that a regression shows while the shortfall stays visible:
 SHORTFALL_TOL_PCT = {2: 23.0, 3: 13.0, 5: 7.0, 12: 10.0}
 # rows whose mode type the classifier identifies fully (the others match in
-# family only: region front/rear or body dominance differs)
+# family only: region front/rear or body dominance differs). Row 2's match sits
+# on the classifier's roll-axis threshold (docs/structure.md, "Can this model
+# meet Table 1 at all?"): a change to the structure may flip it to "lateral".
 FULL_TYPE_ROWS = {1, 2, 4, 5, 6, 7, 9, 10, 15, 16, 24}
 
 
