@@ -302,83 +302,36 @@ def build_model(
 
     # sensors ---------------------------------------------------------------
     OVT = exu.OutputVariableType
+
+    def node_sensor(node, ovt):
+        return mbs.AddSensor(eii.SensorNode(nodeNumber=node, outputVariableType=ovt, storeInternal=True,
+                                            writeToFile=False))
+
+    def object_sensor(obj, ovt):
+        return mbs.AddSensor(eii.SensorObject(objectNumber=obj, outputVariableType=ovt, storeInternal=True,
+                                              writeToFile=False))
+
     sens = {
-        "eng_disp": mbs.AddSensor(
-            eii.SensorNode(
-                nodeNumber=n_eng, outputVariableType=OVT.Displacement, storeInternal=True, writeToFile=False
-            )
-        ),
-        "eng_rot": mbs.AddSensor(
-            eii.SensorNode(
-                nodeNumber=n_eng, outputVariableType=OVT.Rotation, storeInternal=True, writeToFile=False
-            )
-        ),
-        "force": [
-            mbs.AddSensor(
-                eii.SensorObject(
-                    objectNumber=oc, outputVariableType=OVT.Force, storeInternal=True, writeToFile=False
-                )
-            )
-            for oc in connectors
-        ],
-        "defl": [
-            mbs.AddSensor(
-                eii.SensorObject(
-                    objectNumber=oc,
-                    outputVariableType=OVT.Displacement,
-                    storeInternal=True,
-                    writeToFile=False,
-                )
-            )
-            for oc in connectors
-        ],
+        "eng_disp": node_sensor(n_eng, OVT.Displacement),
+        "eng_rot": node_sensor(n_eng, OVT.Rotation),
+        "force": [object_sensor(oc, OVT.Force) for oc in connectors],
+        "defl": [object_sensor(oc, OVT.Displacement) for oc in connectors],
         "found": [],
         "found_acc": [],
         "found_vel": [],
     }
     if accelerations == "equation":
         # the engine node's ODE2 velocity coordinates, on which the modal damping matrix acts
-        sens["eng_coords_t"] = mbs.AddSensor(
-            eii.SensorNode(
-                nodeNumber=n_eng, outputVariableType=OVT.Coordinates_t, storeInternal=True, writeToFile=False
-            )
-        )
+        sens["eng_coords_t"] = node_sensor(n_eng, OVT.Coordinates_t)
     elif accelerations != "exudyn":
         raise ValueError(f"accelerations must be 'equation' or 'exudyn', got {accelerations!r}")
     for k, nd in enumerate(nodes):
-        is_gen = n_gen > 0 and k == len(nodes) - 1
-        sens["found"].append(
-            mbs.AddSensor(
-                eii.SensorNode(
-                    nodeNumber=nd,
-                    outputVariableType=OVT.Coordinates if is_gen else OVT.Displacement,
-                    storeInternal=True,
-                    writeToFile=False,
-                )
-            )
-        )
+        is_gen = n_gen > 0 and k == len(nodes) - 1  # the GenericODE2 foundation node: modal coordinates
+        sens["found"].append(node_sensor(nd, OVT.Coordinates if is_gen else OVT.Displacement))
         if accelerations == "exudyn":
-            sens["found_acc"].append(
-                mbs.AddSensor(
-                    eii.SensorNode(
-                        nodeNumber=nd,
-                        outputVariableType=OVT.Coordinates_tt if is_gen else OVT.Acceleration,
-                        storeInternal=True,
-                        writeToFile=False,
-                    )
-                )
-            )
+            sens["found_acc"].append(node_sensor(nd, OVT.Coordinates_tt if is_gen else OVT.Acceleration))
         else:
-            sens["found_vel"].append(
-                mbs.AddSensor(
-                    eii.SensorNode(
-                        nodeNumber=nd,
-                        outputVariableType=OVT.Coordinates_t if is_gen else OVT.Velocity,
-                        storeInternal=True,
-                        writeToFile=False,
-                    )
-                )
-            )
+            sens["found_vel"].append(node_sensor(nd, OVT.Coordinates_t if is_gen else OVT.Velocity))
     mbs.Assemble()
     fd = None
     if n > 0:
