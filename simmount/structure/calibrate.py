@@ -149,19 +149,25 @@ def residuals(p: StructureParams, rows=None) -> np.ndarray:
     return np.array(r1 + r2)
 
 
+def _select(r: np.ndarray, rows) -> np.ndarray:
+    """The (ln error, type) residual blocks of `residuals` restricted to ``rows`` (None: all)."""
+    return r if rows is None else r.reshape(-1, len(TABLE1))[:, rows].ravel()
+
+
 class _StageCost:
     """Sum of squared residuals with only the ``free`` knobs varied (picklable, for parallel DE)."""
 
     def __init__(self, p, x_base, free, rows):
         self.p, self.x_base, self.free, self.rows = p, x_base, free, rows
 
-    def residuals(self, z):
+    def point(self, z) -> np.ndarray:
+        """All knobs (log values) with the free ones set to ``z``."""
         xx = self.x_base.copy()
         xx[self.free] = z
-        r = residuals(set_knobs(self.p, np.exp(xx)), None)
-        if self.rows is None:
-            return r
-        return r.reshape(-1, len(TABLE1))[:, self.rows].ravel()  # (ln error, type) blocks
+        return xx
+
+    def residuals(self, z):
+        return _select(residuals(set_knobs(self.p, np.exp(self.point(z))), None), self.rows)
 
     def __call__(self, z):
         return float(np.sum(self.residuals(z) ** 2))
@@ -189,18 +195,22 @@ def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verb
     all_stages = {"A": list(range(10)), "B": list(range(10, len(TABLE1))), "AB": None, "AB*": None}
     if stages is None:
         stages = ("A", "B", "AB") if local is None else ("AB*",)
-    if only_rows is not None:
-        only = sorted(set(only_rows))
-        all_stages = {k: only if v is None else [i for i in v if i in only] for k, v in all_stages.items()}
+    table_rows = None if only_rows is None else sorted(set(only_rows))  # the "whole table" of this fit
+    if table_rows is not None:
+        all_stages = {k: table_rows if v is None else [i for i in v if i in table_rows]
+                      for k, v in all_stages.items()}
     stages = tuple((name, all_stages[name]) for name in stages if all_stages[name] != [])
     if local is not None:
         lo = np.maximum(lo, x - np.log(local))
         hi = np.minimum(hi, x + np.log(local))
-    full = _StageCost(p, x, list(range(len(KNOBS))), None if only_rows is None else sorted(set(only_rows)))
-    best = {"cost": full(x), "x": x.copy()}
 
-    def keep(xx):  # the best full-table point seen by any stage
-        c = full(xx)
+    def table_cost(r_all):
+        return float(np.sum(_select(r_all, table_rows) ** 2))
+
+    best = {"cost": table_cost(residuals(set_knobs(p, np.exp(x)))), "x": x.copy()}
+
+    def keep(xx, r_all):  # the best whole-table point seen by any stage
+        c = table_cost(r_all)
         if c < best["cost"]:
             best["cost"], best["x"] = c, xx.copy()
 
@@ -215,18 +225,17 @@ def calibrate(p: StructureParams, max_nfev: int = 60, de_maxiter: int = 25, verb
                 cost, list(zip(lo[free], hi[free])), x0=x[free], popsize=popsize, maxiter=de_maxiter, tol=1e-6,
                 seed=1, polish=False, workers=workers, updating="deferred" if workers != 1 else "immediate")
             x[free] = de.x
-            keep(x)
+            keep(x, residuals(set_knobs(p, np.exp(x))))
             if verbose:
                 print(f"stage {name} (differential evolution): cost {de.fun / 2:.4g}, {de.nfev} evaluations, "
                       f"{time.time() - t0:.0f} s", file=sys.stderr)
             t0 = time.time()
-        cost = _StageCost(p, x, free, rows)
 
-        def fun(z, cost=cost, x=x, free=free):
-            xx = x.copy()
-            xx[free] = z
-            keep(xx)
-            return cost.residuals(z)
+        def fun(z, cost=cost):
+            xx = cost.point(z)
+            r_all = residuals(set_knobs(p, np.exp(xx)))  # one solve serves the stage and the bookkeeping
+            keep(xx, r_all)
+            return _select(r_all, cost.rows)
 
         sol = scipy.optimize.least_squares(fun, x[free], bounds=(lo[free], hi[free]), diff_step=0.02,
                                            max_nfev=max_nfev, x_scale=1.0)
