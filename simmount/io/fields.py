@@ -62,9 +62,9 @@ class Table:
             raise self.error(key, f"is a {type(v).__name__}", "a table")
         return Table(v, self.file, self.field(key))
 
-    def tables(self, key: str) -> list:
-        """An array of tables (``[[key]]``) or a table of tables (``[key.name]``)."""
-        v = self.raw(key)
+    def tables(self, key: str, default=_MISSING) -> list:
+        """An array of tables (``[[key]]``) or a table of tables (``[key.name]``); ``default``: optional, none."""
+        v = self.raw(key, [] if default is not _MISSING else _MISSING)
         if isinstance(v, list) and all(isinstance(x, dict) for x in v):
             return [Table(x, self.file, f"{self.field(key)}[{i}]") for i, x in enumerate(v)]
         if isinstance(v, dict) and all(isinstance(x, dict) for x in v.values()):

@@ -255,7 +255,7 @@ def parse_structure(top: Table) -> StructureParams:
         cms.append((xc, _section(_Stripped(c, "x_m"), material)))
     half = ft.float("rail_half_spacing_m", positive=True)
     pms = []
-    for c in (ft.tables("point_mass") if ft.has("point_mass") else []):
+    for c in ft.tables("point_mass", ()):
         pm = PointMass(c.str("name"), c.float("x_m"), c.float("y_m"), c.float("mass_kg", positive=True))
         if not (x_rear - 1e-9 <= pm.x <= x_front + 1e-9):
             raise c.error("x_m", f"is {pm.x:g}, outside the rails", f"a position in [{x_rear}, {x_front}]")
