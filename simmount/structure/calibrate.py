@@ -13,7 +13,7 @@ fits. The fit runs in two stages (suspension / body / axle knobs on modes 1–10
 then frame knobs on modes 11–24), each a differential-evolution search (the
 mode types switch discretely, so gradients alone get stuck) followed by a
 least-squares polish, then a joint polish; the best point over the whole
-table seen anywhere is kept. 78 s on the committed file with ``--workers 2``
+table seen anywhere is kept. 78-87 s on the committed file with ``--workers 2``
 (and ``OMP_NUM_THREADS=1``) on 2 cores. ``--write`` puts the result into the
 TOML file in place (values only; comments are kept). ``--rows`` fits a subset
 of Table 1, to ask whether those modes can be matched at all (docs/structure.md).
