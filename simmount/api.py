@@ -129,7 +129,8 @@ def frf(scenario=None, *, speed_rpm=None, damping: str = "modal", force: bool = 
     ----------
     scenario : str, Path, Scenario or None
     speed_rpm : str or simmount.io.speeds.SpeedGrid, optional
-        ``"START:STOP:STEP"`` [rpm] as ``--rpm``; default the scenario's ``[frf]`` speeds.
+        ``"START:STOP[:STEP]"`` [rpm] as ``--rpm`` (STEP default: the scenario's ``[frf]`` step);
+        default the scenario's ``[frf]`` speeds.
     damping : {"modal", "physical"}
         ``modal``: Eq. 14 with ζ on every coupled mode (the paper); ``physical``: mount dampers
         and the foundation's modal damping, solved directly.
@@ -143,26 +144,33 @@ def frf(scenario=None, *, speed_rpm=None, damping: str = "modal", force: bool = 
     simmount.results.FrfResult
     """
     from . import resources
-    from .io.speeds import SpeedGrid, parse_rpm_range
+    from .damped_modes import system_damped_modes
+    from .io.notes import frequency_domain_notes
+    from .io.speeds import resolve_grid
+    from .modes import coupled_modes
+    from .nvh import frf_levels, isolation_at
     from .order_response import excitation_response, rigid_excitation_response
+    from .response_peaks import frf_peaks
     from .results.frf import FrfResult
 
     if damping not in ("modal", "physical"):
         raise InputError("<argument>", "damping", f"is {damping!r}", '"modal" or "physical"')
     sc = _scenario(scenario)
-    if speed_rpm is None:
-        grid = sc.frf_speed
-    elif isinstance(speed_rpm, SpeedGrid):
-        grid = speed_rpm
-    else:
-        grid = parse_rpm_range(speed_rpm)
+    grid = resolve_grid(sc.frf_speed, speed_rpm)
     resources.check(resources.response_estimate(sc.system, grid.count, damping), grid.file, grid.field,
                     force=force)
     _prove(check_dir)
     speed = grid.values()
     orders = excitation_response(sc.system, sc.excitation, speed, damping=damping)
     rigid_orders = rigid_excitation_response(sc.system, sc.excitation, speed, damping=damping)
-    return FrfResult(sc.name, damping, sc.excitation.kind, speed, orders, rigid_orders)
+    loads = tuple(sc.excitation.order_loads())
+    peaks = frf_peaks(sc.system, sc.excitation, speed, damping)
+    nvh = frf_levels(sc.system, loads, orders.per_order, rigid_orders.per_order, speed)
+    nvh["isolation_at_peak_dB"] = isolation_at(sc.system, loads, peaks.flexible.mount_force_N)
+    return FrfResult(sc.name, damping, sc.excitation.kind, speed, orders, rigid_orders, peaks=peaks, nvh=nvh,
+                     coupled=coupled_modes(sc.system), damped=system_damped_modes(sc.system, "physical"),
+                     notes=tuple(frequency_domain_notes(sc)), rigid_ground=sc.system.foundation.n_modes == 0,
+                     modal_damping_ratio=sc.system.modal_damping_ratio)
 
 
 def static(scenario=None):

@@ -108,15 +108,10 @@ def cmd_frf(args) -> int:
             out["exports"] = exported
         print(report.dumps(out))
     else:
-        flex, rigid = res.flexible, res.rigid
+        from .io.frf_report import frf_text
+
         print(f"scenario: {sc.name} ({sc.path})\n")
-        what = None
-        if sc.excitation.kind == "engine":
-            what = ("Forced response to every engine order (overall level sqrt(sum |X_k|^2)), orders "
-                    + ", ".join(report.order_name(o) for o in res.orders.orders))
-        print(report.frf_text(flex, rigid, args.damping, what))
-        if sc.excitation.kind == "engine":
-            print("\n" + report.orders_text(res.orders, res.rigid_orders))
+        print(frf_text(res))
         for p in res.plots:
             print(f"wrote {p}")
         for w in exported:

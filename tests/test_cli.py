@@ -54,7 +54,7 @@ def test_frf_json_and_plots(tmp_path):
 
 def test_text_tables():
     r = simmount("frf", RIGID, "--rpm", "600:6000:200")
-    assert r.returncode == 0 and "peak |F| flexible [N]" in r.stdout
+    assert r.returncode == 0 and "peak |F| [N]" in r.stdout  # a rigid-ground scenario: one foundation
     r = simmount("modes", RIGID)
     assert r.returncode == 0 and "kinetic-energy share" in r.stdout
 

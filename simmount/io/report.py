@@ -138,52 +138,50 @@ def frf_json(flex: ForcedResponse, rigid: ForcedResponse, damping: str, scenario
     return out
 
 
-def _peak(speed, values):
-    k = int(np.argmax(values))
-    return values[k], speed[k]
-
-
-def frf_text(flex: ForcedResponse, rigid: ForcedResponse, damping: str, what: str | None = None) -> str:
+def sampled_table(flex: ForcedResponse, rigid: ForcedResponse | None) -> str:
+    """|F| per mount at about 12 speeds of the grid, flexible (rigid) foundation."""
     s = flex.speed_rpm
-    what = what or "Forced response to the 2nd-order unbalance (Eqs. 12-14)"
-    lines = [
-        f"{what}, {s[0]:.0f}-{s[-1]:.0f} rpm, {len(s)} speeds, damping model: {damping}",
-        "",
-        f"{'mount':<10} {'peak |F| flexible [N]':>22} {'at rpm':>8} {'peak |F| rigid [N]':>20} {'at rpm':>8}",
-    ]
-    fm, rm = flex.mount_force_magnitude(), rigid.mount_force_magnitude()
-    for i, n in enumerate(flex.mount_names):
-        a, sa = _peak(s, fm[i])
-        b, sb = _peak(s, rm[i])
-        lines.append(f"{n:<10} {a:22.5g} {sa:8.0f} {b:20.5g} {sb:8.0f}")
-    if flex.response_names:
-        lines += ["", f"{'point':<18} {'peak |z| coupled [um]':>22} {'at rpm':>8} {'peak |z| case 1 [um]':>21} {'at rpm':>8}"]
-        fz, rz = flex.response_vertical(), rigid.response_vertical()
-        for j, n in enumerate(flex.response_names):
-            a, sa = _peak(s, fz[j])
-            b, sb = _peak(s, rz[j])
-            lines.append(f"{n:<18} {a * 1e6:22.5g} {sa:8.0f} {b * 1e6:21.5g} {sb:8.0f}")
+    fm = flex.mount_force_magnitude()
+    rm = rigid.mount_force_magnitude() if rigid is not None else None
     step = max(1, len(s) // 12)
-    lines += ["", "transmitted force |F| [N], flexible (rigid):",
-              f"{'rpm':>6} " + " ".join(f"{n:>20}" for n in flex.mount_names)]
+    lines = ["transmitted force |F| [N] on the grid" + (", flexible (rigid):" if rm is not None else ":"),
+             f"{'rpm':>6} " + " ".join(f"{n:>20}" for n in flex.mount_names)]
     for k in range(0, len(s), step):
-        lines.append(f"{s[k]:6.0f} " + " ".join(f"{fm[i, k]:9.4g} ({rm[i, k]:8.4g})" for i in range(len(flex.mount_names))))
+        if rm is None:
+            lines.append(f"{s[k]:6.0f} " + " ".join(f"{fm[i, k]:20.4g}" for i in range(len(flex.mount_names))))
+        else:
+            lines.append(f"{s[k]:6.0f} " + " ".join(f"{fm[i, k]:9.4g} ({rm[i, k]:8.4g})"
+                                                    for i in range(len(flex.mount_names))))
     return "\n".join(lines)
 
 
-def orders_text(flex, rigid) -> str:
-    """Peak |F| per mount and peak |z| per response point of every order (`OrderResponses`)."""
+def frf_text(flex: ForcedResponse, rigid: ForcedResponse, damping: str, what: str | None = None) -> str:
+    """The heading line and the sampled table (the refined peaks: `simmount.io.frf_report`)."""
+    s = flex.speed_rpm
+    what = what or "Forced response to the 2nd-order unbalance (Eqs. 12-14)"
+    return "\n".join([f"{what}, {s[0]:.0f}-{s[-1]:.0f} rpm, {len(s)} speeds, damping model: {damping}", "",
+                      sampled_table(flex, rigid)])
+
+
+def orders_text(flex, peaks=None) -> str:
+    """Peak |F| per mount and peak |z| per response point of every order (`OrderResponses`); the
+    refined peaks of ``peaks`` (`simmount.response_peaks.ResponsePeaks` per order) when given."""
     names = flex.overall.mount_names
-    head = f"{'order':>6} " + " ".join(f"{n + ' [N]':>14}" for n in names)
+    head = f"{'order':>6} " + " ".join(f"{n + ' [N] (rpm)':>20}" for n in names)
     rn = flex.overall.response_names
-    head += "".join(f" {p[:14] + ' [um]':>20}" for p in rn)
-    lines = ["peak of each order, flexible foundation (at rpm):", head]
-    for ld, r in zip(flex.loads, flex.per_order, strict=True):
-        fm, s = r.mount_force_magnitude(), r.speed_rpm
-        row = f"{order_name(ld.order):>6} " + " ".join(
-            f"{fm[i].max():8.4g} ({s[int(np.argmax(fm[i]))]:4.0f})" for i in range(len(names)))
-        z = r.response_vertical()
-        row += "".join(f" {1e6 * z[j].max():12.4g} ({s[int(np.argmax(z[j]))]:4.0f})" for j in range(len(rn)))
+    head += "".join(f" {p[:14] + ' [um] (rpm)':>26}" for p in rn)
+    lines = ["peak of each order, flexible foundation" + (" (refined)" if peaks else " (on the grid)") + ":", head]
+    for k, (ld, r) in enumerate(zip(flex.loads, flex.per_order, strict=True)):
+        if peaks:
+            pk = peaks[k]
+            fpk = [(pk.mount_force_N[n].value, pk.mount_force_N[n].speed_rpm) for n in names]
+            zpk = [(pk.response_disp_m[n].value, pk.response_disp_m[n].speed_rpm) for n in rn]
+        else:
+            fm, z, s = r.mount_force_magnitude(), r.response_vertical(), r.speed_rpm
+            fpk = [(fm[i].max(), s[int(np.argmax(fm[i]))]) for i in range(len(names))]
+            zpk = [(z[j].max(), s[int(np.argmax(z[j]))]) for j in range(len(rn))]
+        row = f"{order_name(ld.order):>6} " + " ".join(f"{v:10.4g} ({at:7.1f})" for v, at in fpk)
+        row += "".join(f" {1e6 * v:16.4g} ({at:7.1f})" for v, at in zpk)
         lines.append(row)
     return "\n".join(lines)
 

@@ -76,10 +76,16 @@ def _number(text: str, where: str, expected: str) -> float:
 
 
 def parse_rpm_pair(text: str) -> tuple:
-    """``--rpm START:STOP`` of ``simmount run`` → (start, stop) [rpm] within `bounds.SPEED_RPM`."""
+    """``--rpm START:STOP`` of ``simmount run`` → (start, stop) [rpm] within `bounds.SPEED_RPM`.
+
+    The syntax of every ``--rpm`` (START:STOP[:STEP]); a STEP is refused with its reason: a
+    run-up sweeps continuously at (STOP - START) / duration."""
     lo, hi = B.SPEED_RPM
     expected = f"START:STOP in rpm, each in [{lo:g}, {hi:g}], e.g. 600:6000"
     parts = str(text).split(":")
+    if len(parts) == 3:
+        raise InputError(COMMAND_LINE, "--rpm", f"is {text!r}: a run-up sweeps continuously, so a STEP has no "
+                         "meaning here", expected + " (no STEP)")
     if len(parts) != 2:
         raise InputError(COMMAND_LINE, "--rpm", f"is {text!r}", expected)
     a, b = (_number(p, "--rpm", expected) for p in parts)

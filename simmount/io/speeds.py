@@ -67,14 +67,38 @@ def parse_speed_table(t: Table, start: float, stop: float, step: float) -> Speed
     return g
 
 
-def parse_rpm_range(text: str, file="<command line>", where="--rpm") -> SpeedGrid:
-    """``"START:STOP:STEP"`` [rpm] (``frf --rpm``) → `SpeedGrid`."""
-    expected = "START:STOP:STEP in rpm, e.g. 600:6000:10"
-    parts = str(text).split(":")
-    try:
-        vals = [float(p) for p in parts]
-    except ValueError:
-        raise InputError(file, where, f"is {text!r}", expected) from None
+def parse_rpm_range(text: str, file="<command line>", where="--rpm", default_step: float | None = None) -> SpeedGrid:
+    """``"START:STOP[:STEP]"`` [rpm] (``--rpm`` of every command) → `SpeedGrid`.
+
+    Without STEP the grid takes ``default_step`` (the scenario's ``[frf]`` step); without a
+    default a STEP is required. (``run --rpm`` takes the same syntax and refuses a STEP with
+    its reason: `simmount.io.runup_settings.parse_rpm_pair`.)
+    """
+    expected = "START:STOP[:STEP] in rpm, e.g. 600:6000 or 600:6000:10"
+    vals = _numbers(text, file, where, expected)
+    if len(vals) == 2:
+        if default_step is None:
+            raise InputError(file, where, f"is {text!r} (no STEP)", expected.replace("[:STEP]", ":STEP"))
+        vals.append(float(default_step))
     if len(vals) != 3:
         raise InputError(file, where, f"is {text!r}", expected)
     return speed_grid(*vals, file=file, where=where)
+
+
+def _numbers(text, file, where, expected) -> list:
+    parts = str(text).split(":")
+    try:
+        return [float(p) for p in parts]
+    except ValueError:
+        raise InputError(file, where, f"is {text!r}", expected) from None
+
+
+
+def resolve_grid(default: SpeedGrid, speed_rpm) -> SpeedGrid:
+    """The grid ``speed_rpm`` names: None → ``default``; a `SpeedGrid` as is; ``"START:STOP[:STEP]"``
+    with STEP defaulting to ``default.step``."""
+    if speed_rpm is None:
+        return default
+    if isinstance(speed_rpm, SpeedGrid):
+        return speed_rpm
+    return parse_rpm_range(speed_rpm, default_step=default.step)

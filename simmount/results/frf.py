@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -29,6 +29,22 @@ class FrfResult:
         flexible foundation and on rigid ground.
     plots : tuple of str
         PNGs written by the CLI's ``--plot`` (in ``to_json()``'s ``plots``).
+    peaks : simmount.response_peaks.FrfPeaks or None
+        The refined peaks (grid + resonance speeds, each local maximum refined), flexible, rigid,
+        with the other damping model, and per order.
+    nvh : dict or None
+        `simmount.nvh.frf_levels`: ``accel_m_s2`` (n_resp, S) [m/s²], ``held_force_N`` and
+        ``isolation_dB`` (n_mounts, S), their case-1 twins, ``isolation_at_peak_dB`` per mount.
+    coupled : simmount.modes.Modes or None
+        The coupled modes (their resonance speeds are marked on the plots).
+    damped : simmount.damped_modes.DampedModes or None
+        The coupled modes' damping ratios under the physical damping model.
+    notes : tuple of str
+        What the frequency domain leaves out of the scenario (nonlinear stops).
+    rigid_ground : bool
+        The scenario's foundation is rigid ground (flexible and rigid are the same model).
+    modal_damping_ratio : float
+        ζ of the modal damping model [-].
     """
 
     scenario: str
@@ -38,6 +54,13 @@ class FrfResult:
     orders: object
     rigid_orders: object
     plots: tuple = ()
+    peaks: object = field(default=None, repr=False)
+    nvh: dict | None = field(default=None, repr=False)
+    coupled: object = field(default=None, repr=False)
+    damped: object = field(default=None, repr=False)
+    notes: tuple = ()
+    rigid_ground: bool = False
+    modal_damping_ratio: float = 0.003
 
     @property
     def flexible(self):
@@ -57,7 +80,41 @@ class FrfResult:
         out["excitation"] = self.excitation
         out["orders"] = report.orders_json(self.orders, self.rigid_orders, self.speed_rpm)
         out["plots"] = [str(p) for p in self.plots]
+        out["notes"] = list(self.notes)
+        out["rigid_ground"] = self.rigid_ground
+        if self.peaks is not None:
+            from ..io import frf_report
+
+            out["peaks"] = frf_report.peaks_json(self.peaks)
+            out["damping_models"], out["damping_comparison"] = frf_report.damping_json(self.peaks, self.damping,
+                                                                                   self.damped)
+        if self.nvh is not None:
+            out.update(self._nvh_json())
         return out
+
+    def _nvh_json(self) -> dict:
+        from ..io.report import jsonable
+        from ..nvh import accel_db
+
+        v = self.nvh
+        points, mounts = self.flexible.response_names, self.flexible.mount_names
+        per = lambda a, names: {n: jsonable(a[i]) for i, n in enumerate(names)}  # noqa: E731
+        return {
+            "response_accel_m_s2": per(v["accel_m_s2"], points),
+            "response_accel_dB": per(accel_db(v["accel_m_s2"]), points),
+            "held_mount_force_N": per(v["held_force_N"], mounts),
+            "isolation_dB": per(v["isolation_dB"], mounts),
+            "isolation_at_peak_dB": dict(v["isolation_at_peak_dB"]),
+            "nvh_quantities": {
+                "response_accel_m_s2": "vertical acceleration amplitude, overall sqrt(sum_k (W_k^2 |z_k|)^2)",
+                "response_accel_dB": "20 log10(a / 1e-6 m/s^2)",
+                "held_mount_force_N": "|F| of each mount holding the E/T rigidly (the excitation's loads applied "
+                                      "statically to the E/T on its mounts over rigid ground)",
+                "isolation_dB": "20 log10(held_mount_force_N / mount_force_N): > 0 the mount isolates",
+            },
+            "rigid_nvh": {"response_accel_m_s2": per(v["rigid_accel_m_s2"], points),
+                          "isolation_dB": per(v["rigid_isolation_dB"], mounts)},
+        }
 
     def to_xarray(self):
         """Dataset over ``speed_rpm``, ``foundation`` (flexible, rigid), ``mount``, ``response_point``,
