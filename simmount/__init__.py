@@ -8,14 +8,14 @@ The Python API (docs/api.md)::
     r = simmount.frf(sc, speed_rpm="600:6000:10")  # FrfResult
     r.to_json(); r.to_xarray(); r.to_dataframe(); r.plot()
 
-Functions: `load_scenario`, `modes`, `frf`, `static`, `run`, `optimize`, `study`; their
-results: `ModesResult`, `FrfResult`, `StaticResult`, `RunResult`, `OptimizeResult`,
-`StudyResult`. Every name loads its module on first use, so ``import simmount`` imports
+Functions: `load_scenario`, `modes`, `frf`, `transfer`, `static`, `run`, `optimize`, `study`;
+their results: `ModesResult`, `FrfResult`, `TransferResult`, `StaticResult`, `RunResult`,
+`OptimizeResult`, `StudyResult`. Every name loads its module on first use, so ``import simmount`` imports
 nothing heavy (no numpy even; exudyn, rerun, matplotlib and dask only when a function
 needs them).
 
-Four API names are also the names of modules of the package (`simmount.modes`,
-`simmount.static`, `simmount.optimize`, `simmount.study`). The attribute is the API
+Five API names are also the names of modules of the package (`simmount.modes`,
+`simmount.transfer`, `simmount.static`, `simmount.optimize`, `simmount.study`). The attribute is the API
 function; the modules stay importable with ``from`` (``from simmount.modes import
 coupled_modes``, ``from simmount.optimize import cases``); only reaching them through the
 attribute (``import simmount.optimize.cases as c``, ``simmount.study.run.analyse``) no
@@ -28,8 +28,9 @@ import sys
 import types
 from importlib import import_module
 
-_FUNCTIONS = ("load_scenario", "modes", "frf", "static", "run", "optimize", "study")
-_RESULTS = ("ModesResult", "FrfResult", "StaticResult", "RunResult", "OptimizeResult", "StudyResult")
+_FUNCTIONS = ("load_scenario", "modes", "frf", "transfer", "static", "run", "optimize", "study")
+_RESULTS = ("ModesResult", "FrfResult", "TransferResult", "StaticResult", "RunResult", "OptimizeResult",
+            "StudyResult")
 
 __all__ = [*_FUNCTIONS, *_RESULTS]
 

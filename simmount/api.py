@@ -173,6 +173,29 @@ def frf(scenario=None, *, speed_rpm=None, damping: str = "modal", force: bool = 
                      modal_damping_ratio=sc.system.modal_damping_ratio)
 
 
+def transfer(scenario=None, *, freq_hz=None, inputs=("Fz",), damping: str = "modal", force: bool = False):
+    """Transfer functions per unit force or moment at the E/T CG (``simmount transfer``): force
+    transmissibility of each mount, receptance, mobility and accelerance of the CG and of every
+    response point.
+
+    Parameters
+    ----------
+    freq_hz : str or array_like, optional
+        ``"START:STOP[:STEP]"`` [Hz] as ``--freq-hz`` (default ``"1:200:0.1"``), or the frequencies.
+    inputs : sequence of str
+        Loads at the CG among ``Fx, Fy, Fz, Mx, My, Mz`` (default the vertical force, the paper's
+        Fig. 4), or ``("all",)``.
+    damping : {"modal", "physical"}
+
+    Returns
+    -------
+    simmount.results.TransferResult
+    """
+    from .transfer_cli import scenario_transfer
+
+    return scenario_transfer(_scenario(scenario), freq_hz, inputs, damping, force)
+
+
 def static(scenario=None):
     """Static equilibrium under the scenario's ``[load_cases]`` (gravity alone without them), on rigid
     ground (``simmount static``).

@@ -119,6 +119,39 @@ def cmd_frf(args) -> int:
     return 0
 
 
+def cmd_transfer(args) -> int:
+    from dataclasses import replace
+
+    from . import api
+    from .io import exports, report
+    from .io.paths import LOGS, check_output_dir
+
+    sc = _load(args)
+    if args.export:
+        exports.check_export(args.export, "--export", exports.FRF_SUFFIXES)
+    if args.plot:
+        check_output_dir(LOGS)
+    res = api.transfer(sc, freq_hz=args.freq_hz, inputs=args.input, damping=args.damping, force=args.force)
+    if args.plot:
+        res = replace(res, plots=tuple(res.plot(LOGS)))
+    exported = [exports.export_transfer(res.tf, sc.system, sc.name, args.export)] if args.export else []
+    if args.json:
+        out = res.to_json()
+        if exported:
+            out["exports"] = exported
+        print(report.dumps(out))
+    else:
+        print(f"scenario: {sc.name} ({sc.path})\n")
+        for n in res.notes:
+            print(f"note: {n}")
+        print(res.text())
+        for p in res.plots:
+            print(f"wrote {p}")
+        for w in exported:
+            print(exports.describe(w))
+    return 0
+
+
 class ProgressBar:
     """A one-line progress bar with ETA on a terminal; silent otherwise."""
 
@@ -213,60 +246,115 @@ def cmd_study(args) -> int:
     return study_command(sc, args, progress=bar if bar.active else None)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="simmount", description=__doc__.splitlines()[0] if __doc__ else None)
-    sub = p.add_subparsers(dest="command", required=True)
-    force = {"action": "store_true", "help": "run even past the resource limits (estimated steps, memory, file size)"}
+class _Help(argparse.RawDescriptionHelpFormatter):
+    """Every option's help ends with its default when it has one (flags: off; None: its help says
+    what happens without it)."""
 
-    m = sub.add_parser("modes", help="eigen-analysis: engine on rigid ground, foundation, coupled system")
-    m.add_argument("scenario", nargs="?", help="scenario .toml (default: scenarios/default.toml)")
-    m.add_argument("--json", action="store_true", help="print one JSON object")
-    m.add_argument("--full", action="store_true", help="also solve the full FE model (Tables 1-2)")
-    m.add_argument("--export", help="write the foundation's modes to a new .unv/.uff (UFF), .pch (punch) or .npz")
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "%(default)" in text or action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+def version_text() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        v = version("simmount")
+    except PackageNotFoundError:  # run from a source tree without installing
+        v = "unknown (not installed)"
+    return f"simmount {v} (Python {sys.version.split()[0]})"
+
+
+RPM_HELP = ("START:STOP[:STEP] [rpm], e.g. 600:6000 or 600:6000:10; STEP defaults to the scenario's [frf] step "
+            "(default: the scenario's [frf] speed_rpm)")
+SCENARIO_HELP = "scenario .toml (default: scenarios/default.toml)"
+JSON_HELP = "print one JSON object instead of the text tables"
+PLOT_HELP = "write PNG figures into logs/"
+
+
+def _common(p, json=True, plot=True) -> None:
+    p.add_argument("scenario", nargs="?", help=SCENARIO_HELP)
+    if json:
+        p.add_argument("--json", action="store_true", help=JSON_HELP)
+    if plot:
+        p.add_argument("--plot", action="store_true", help=PLOT_HELP)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="simmount", description=__doc__.splitlines()[0] if __doc__ else None,
+                                formatter_class=_Help)
+    p.add_argument("--version", action="version", version=version_text(), help="print the version and exit")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    force = {"action": "store_true", "help": "run even past the resource limits (estimated steps, memory, file size)"}
+    damping = {"choices": ("modal", "physical"), "default": "modal",
+               "help": "modal: Eq. 14 with one zeta on every coupled mode (the paper's); physical: the mounts' "
+                       "loss factor as dampers + the foundation's modal damping, solved directly (docs/nvh.md)"}
+
+    def add(name, help_text):
+        return sub.add_parser(name, help=help_text, description=help_text, formatter_class=_Help)
+
+    m = add("modes", "eigen-analysis: engine on rigid ground, foundation, coupled system, damped (complex) modes")
+    _common(m)
+    m.add_argument("--full", action="store_true", help="also solve the full FE model (Tables 1-2, Fig. 4; ~20 s)")
+    m.add_argument("--export", help="write the foundation's modes to a new .unv/.uff (UFF), .pch (punch) or .npz "
+                                    "(default: no export)")
     m.add_argument("--export-precision", choices=("double", "single"), default="double",
-                   help="UFF 55 data type 4 (double, default) or 2 (E13.5, pyuff's writer)")
-    m.add_argument("--export-rates", help="write the mount rates (principal axes, k, c) to a new .csv")
+                   help="UFF: double = dataset 2414 (double precision, 17 digits); single = dataset 55 (E13.5, "
+                        "6 digits), for tools that read only 55")
+    m.add_argument("--export-rates", help="write the mount rates (principal axes, k, c) to a new .csv "
+                                          "(default: none)")
     m.set_defaults(func=cmd_modes)
 
-    f = sub.add_parser("frf", help="forced response to the excitation's orders (default: the 2nd-order unbalance) "
-                                   "over a speed range")
-    f.add_argument("scenario", nargs="?")
-    f.add_argument("--rpm", help="START:STOP:STEP [rpm] (default from the scenario's [frf] table)")
-    f.add_argument("--damping", choices=("modal", "physical"), default="modal",
-                   help="modal: Eq. 14 with zeta on every coupled mode (paper); physical: mount dampers + foundation modal damping")
-    f.add_argument("--json", action="store_true")
-    f.add_argument("--plot", action="store_true", help="write PNG figures into logs/")
-    f.add_argument("--export", help="write the FRFs as UFF 58 (complex, Hz) to a new .unv/.uff")
+    f = add("frf", "forced response to the excitation's orders (default: the 2nd-order unbalance) over a speed range")
+    _common(f)
+    f.add_argument("--rpm", help=RPM_HELP)
+    f.add_argument("--damping", **damping)
+    f.add_argument("--export", help="write the responses as UFF 58 (complex, Hz) to a new .unv/.uff; true FRFs per "
+                                    "unit load: simmount transfer --export (default: no export)")
     f.add_argument("--force", **force)
     f.set_defaults(func=cmd_frf)
 
-    r = sub.add_parser("run", help="time-domain run-up in Exudyn, logged to Rerun (the main job)")
-    r.add_argument("scenario", nargs="?")
-    r.add_argument("--rpm", help="START:STOP [rpm] of a linear run-up")
-    r.add_argument("--duration", help="simulated time [s]")
-    r.add_argument("--out", help="output .rrd path (must not exist)")
-    r.add_argument("--json", action="store_true")
+    t = add("transfer", "transfer functions per unit force or moment at the E/T CG: mount force transmissibility, "
+                        "receptance, mobility, accelerance")
+    _common(t)
+    t.add_argument("--freq-hz", default="1:200:0.1", help="START:STOP[:STEP] [Hz], STEP default 0.1")
+    t.add_argument("--input", default="Fz", help="loads at the E/T CG: Fx, Fy, Fz, Mx, My, Mz, comma-separated, "
+                                                 "or all")
+    t.add_argument("--damping", **damping)
+    t.add_argument("--export", help="write the FRFs as UFF 58 (function types 4 and 5, SI, DOF codes) with the "
+                                    "points (2411) to a new .unv/.uff (default: no export)")
+    t.add_argument("--force", **force)
+    t.set_defaults(func=cmd_transfer)
+
+    r = add("run", "time-domain run-up in Exudyn, logged to Rerun (the main job)")
+    _common(r, plot=False)
+    r.add_argument("--rpm", help="START:STOP [rpm] of a linear run-up, e.g. 600:6000 (the --rpm syntax of every "
+                                 "command; a run-up sweeps continuously, so no STEP) (default: the scenario's "
+                                 "[runup])")
+    r.add_argument("--duration", help="simulated time [s] (default: the scenario's [runup] duration_s)")
+    r.add_argument("--out", help="output .rrd path, must not exist (default: a new logs/run-<scenario>-<time>.rrd)")
     r.add_argument("--force", **force)
     r.add_argument("--plot", action="store_true", help="write the order analysis as PNG figures into logs/")
     r.set_defaults(func=cmd_run)
 
-    v = sub.add_parser("view", help="open a recording in the Rerun viewer (default: the latest under logs/)")
+    v = add("view", "open a recording in the Rerun viewer (default: the latest under logs/)")
     v.add_argument("rrd", nargs="?", help=".rrd file (default: the most recent one in logs/)")
     v.set_defaults(func=cmd_view)
 
-    s = sub.add_parser("static", help="static equilibrium under the scenario's load cases: mount deflections, "
-                                      "strains, forces, E/T displacement")
-    s.add_argument("scenario", nargs="?")
-    s.add_argument("--json", action="store_true")
+    s = add("static", "static equilibrium under the scenario's load cases: mount deflections, strains, forces, "
+                      "E/T displacement, each limit pass/fail")
+    _common(s)
     s.set_defaults(func=cmd_static)
 
-    o = sub.add_parser("optimize", help="optimal mount design, Eq. 15")
-    o.add_argument("scenario", nargs="?")
+    o = add("optimize", "optimal mount design, Eq. 15")
+    _common(o)
     o.add_argument("--case", choices=("1", "2", "3", "all"), default="2",
                    help="1: coupling neglected; 2: coupled; 3: coupled + front-bending frequency free; all: Table 5")
-    o.add_argument("--method", choices=("nelder-mead", "global"), default="nelder-mead")
-    o.add_argument("--json", action="store_true")
-    o.add_argument("--plot", action="store_true", help="write PNG figures into logs/")
+    o.add_argument("--method", choices=("nelder-mead", "global"), default="nelder-mead",
+                   help="nelder-mead: fminsearch from the initial design; global: differential evolution, then "
+                        "Nelder-Mead")
     o.add_argument("--check-time", action="store_true",
                    help="check initial and optimum in Exudyn (dwells at the peaks, run-ups recorded to Rerun)")
     o.add_argument("--force", **force)
@@ -274,22 +362,24 @@ def build_parser() -> argparse.ArgumentParser:
                    help="optimise mean + k sigma (or a percentile) of Eq. 15 over the [study] tolerances")
     o.add_argument("--workers", type=int, help="Dask workers for the population (default: in this process; "
                    "with --robust or --scheduler: the machine's cores)")
-    o.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+    o.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786 (default: none)")
     o.set_defaults(func=cmd_optimize)
 
-    s = sub.add_parser("study", help="design study on Dask: tolerance Monte Carlo, Sobol sensitivity, grid sweep")
-    s.add_argument("scenario", nargs="?")
-    s.add_argument("--kind", choices=("montecarlo", "sobol", "grid"), default="montecarlo")
-    s.add_argument("--samples", type=int, help="Monte Carlo samples, or SALib's N for sobol (default: [study])")
+    s = add("study", "design study on Dask: tolerance Monte Carlo, Sobol sensitivity, grid sweep")
+    _common(s)
+    s.add_argument("--kind", choices=("montecarlo", "sobol", "grid"), default="montecarlo",
+                   help="montecarlo: the [study] tolerances sampled; sobol: Saltelli sampling and Sobol indices; "
+                        "grid: the inputs' grid_rel values")
+    s.add_argument("--samples", type=int, help="Monte Carlo samples, or SALib's N for sobol (default: [study] "
+                                               "samples)")
     s.add_argument("--workers", type=int, help="Dask workers of the local cluster (default: the machine's cores; "
                    "0: in this process)")
-    s.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+    s.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786 (default: a local "
+                                       "cluster)")
     s.add_argument("--batch-size", type=int, help="samples per task (default: [study] batch_size)")
     s.add_argument("--resume", help="continue this unfinished logs/study-….zarr (default: the newest unfinished "
                    "store of the same study)")
     s.add_argument("--time", action="store_true", help="Exudyn run-ups, one per sample (Monte Carlo)")
-    s.add_argument("--json", action="store_true")
-    s.add_argument("--plot", action="store_true", help="write PNG figures into logs/")
     s.add_argument("--force", **force)
     s.set_defaults(func=cmd_study)
     return p
@@ -307,9 +397,9 @@ def main(argv=None) -> int:
             code = args.func(args)
             sys.stdout.flush()  # a full disk or a closed pipe under stdout is reported here, not at exit
             return code
-        except BrokenPipeError:  # `simmount … | head`: the reader left; say nothing more on stdout
+        except BrokenPipeError:  # `simmount … | head`: the reader left, which is no error; say nothing more
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            return EXIT_OUTPUT
+            return 0
         except InputError as e:
             return _fail("error: ", e, EXIT_INPUT)
         except SimulationError as e:

@@ -126,7 +126,7 @@ def resonance_seeds(freq_hz, labels, orders, lo_rpm: float, hi_rpm: float, what:
     return tuple(sorted(out, key=lambda sd: sd.speed_rpm))
 
 
-def find_peaks(evaluate, grid_rpm, seeds=(), rtol: float = RTOL) -> tuple:
+def find_peaks(evaluate, grid_rpm, seeds=(), rtol: float = RTOL, min_width: float = MIN_WIDTH_RPM) -> tuple:
     """The refined maximum of every channel of ``evaluate`` over the range of ``grid_rpm``.
 
     Parameters
@@ -140,6 +140,9 @@ def find_peaks(evaluate, grid_rpm, seeds=(), rtol: float = RTOL) -> tuple:
         Extra speeds (resonances); those outside the range are dropped.
     rtol : float
         Convergence tolerance of the value (relative), see `Peak.converged`.
+    min_width : float
+        Refinement stops below this bracket width (the unit of ``grid_rpm``; default
+        `MIN_WIDTH_RPM`; the same finder works over frequencies in Hz).
 
     Returns
     -------
@@ -175,12 +178,12 @@ def find_peaks(evaluate, grid_rpm, seeds=(), rtol: float = RTOL) -> tuple:
         entries = []
         for i in cand:
             a, b = speeds[max(i - 1, 0)], speeds[min(i + 1, speeds.size - 1)]
-            change = np.inf if b - a > MIN_WIDTH_RPM else 0.0  # a bracket already this narrow is done
+            change = np.inf if b - a > min_width else 0.0  # a bracket already this narrow is done
             entries.append([c, a, b, float(v[i]), float(speeds[i]), label[float(speeds[i])], 0, change,
                             float(speeds[i])])
         brackets += entries
         results[c] = grid_best  # placeholder until the brackets are refined
-    active = [e for e in brackets if e[2] - e[1] > MIN_WIDTH_RPM]
+    active = [e for e in brackets if e[2] - e[1] > min_width]
     for _ in range(MAX_STEPS):
         if not active:
             break
@@ -197,7 +200,7 @@ def find_peaks(evaluate, grid_rpm, seeds=(), rtol: float = RTOL) -> tuple:
             j = int(np.searchsorted(x, e[4]))
             e[1], e[2] = x[max(j - 1, 0)], x[min(j + 1, x.size - 1)]
             e[6] += 1
-        active = [e for e in active if e[2] - e[1] > MIN_WIDTH_RPM]
+        active = [e for e in active if e[2] - e[1] > min_width]
     out = []
     for c in range(n_ch):
         if isinstance(results[c], Peak):

@@ -65,6 +65,8 @@ MAX_NODE_ID = 99_999_999  # NASTRAN grid ids have 8 digits; UFF node labels fit 
 # speeds and times -----------------------------------------------------------------
 SPEED_RPM = (1.0, 30000.0)  # crankshaft speed; the fastest piston engines run ~20000 rpm
 SPEED_STEP_RPM = (1e-3, 30000.0)
+FRF_FREQ_HZ = (1e-3, 1e4)  # transfer functions: below the 0.01 Hz of a modal file's lowest mode up to acoustics
+FRF_STEP_HZ = (1e-5, 1e4)
 DURATION_S = 1e5  # simulated time (27 h); what a run may cost is the resource guard's call
 STEP_S = (1e-9, 1.0)
 STEPS_PER_PERIOD = (4.0, 1e4)

@@ -150,3 +150,50 @@ def describe(w: dict) -> str:
     if "nodes" in w:
         line += "; node ids: " + ", ".join(f"{n} = {i}" for n, i in w["nodes"].items())
     return line
+
+
+def export_transfer(tf, system, name: str, path) -> dict:
+    """UFF 164 (SI), 2411 (the foundation's points and the E/T CG as node p + 1), then one dataset 58
+    per FRF of ``tf`` (`simmount.transfer.TransferFunctions`): each mount's force transmissibility
+    (function type 5, reaction force / excitation force, at its foundation point) and the receptance,
+    mobility and accelerance (function type 4, displacement / velocity / acceleration over excitation
+    force) of the E/T CG (6 DOF) and of each response point; reference: the input at the E/T CG node,
+    direction 1-3 (forces) or 4-6 (moments, the denominator N m)."""
+    from ..transfer import INPUTS, KINDS
+    from .uff_write import FUNC_FRF, FUNC_TRANSMISSIBILITY, KIND_SPEC, KIND_UNIT, SPEC, UNITS_164, frf_58, nodes_2411
+
+    p = check_export(path, "--export", FRF_SUFFIXES)
+    f = system.foundation
+    ids = dict(zip(f.point_names, node_numbers(f)))
+    cg_node = len(f.point_names) + 1
+    date = time.strftime("%d-%b-%y %H:%M:%S", time.gmtime())
+    head_sets = UNITS_164 + nodes_2411(np.append(node_numbers(f), cg_node), np.vstack([f.points, system.engine.cg]))
+    sets = []
+    head = lambda what: [f"simmount transfer: {name}", what, date, f"damping {tf.damping}",  # noqa: E731
+                         "per unit load at the E/T CG"]
+    for i, inp in enumerate(tf.inputs):
+        j = INPUTS.index(inp)
+        moment = j >= 3
+        den = (SPEC["excitation force"], 1 if moment else 0, 1, "N m" if moment else "N")
+        for m, mount in enumerate(system.mounts):
+            for a in range(3):
+                sets.append(frf_58(head(f"transmissibility {mount.name} {_DIRS[a]} / {inp}"), FUNC_TRANSMISSIBILITY,
+                                   ids[mount.foundation_point], a + 1, cg_node, j + 1,
+                                   (SPEC["reaction force"], 0, 1, "N"), den, tf.freq_hz, tf.mount_force[m, a, i]))
+        for kind in KINDS:
+            spec = SPEC[KIND_SPEC[kind]]
+            lin, rot = KIND_UNIT[kind]
+            for d in range(6):
+                num = (spec, 0 if d >= 3 else 1, 0, rot if d >= 3 else lin)
+                sets.append(frf_58(head(f"{kind} E/T CG {('X', 'Y', 'Z', 'RX', 'RY', 'RZ')[d]} / {inp}"), FUNC_FRF,
+                                   cg_node, d + 1, cg_node, j + 1, num, den, tf.freq_hz,
+                                   tf.of_kind(tf.engine[d, i], kind)))
+            for q, point in enumerate(tf.response_names):
+                for a in range(3):
+                    sets.append(frf_58(head(f"{kind} {point} {_DIRS[a]} / {inp}"), FUNC_FRF, ids[point], a + 1,
+                                       cg_node, j + 1, (spec, 1, 0, lin), den, tf.freq_hz,
+                                       tf.of_kind(tf.response[q, a, i], kind)))
+
+    write_new_file(p, lambda t: t.write_text("\n".join(head_sets + sets) + "\n"))
+    return {"path": str(p), "format": "uff58", "records": len(sets),
+            "nodes": {**{n: int(i) for n, i in ids.items() if "/" not in n}, "E/T CG": cg_node}}

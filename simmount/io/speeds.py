@@ -102,3 +102,24 @@ def resolve_grid(default: SpeedGrid, speed_rpm) -> SpeedGrid:
     if isinstance(speed_rpm, SpeedGrid):
         return speed_rpm
     return parse_rpm_range(speed_rpm, default_step=default.step)
+
+
+def parse_freq_range(text: str, file="<command line>", where="--freq-hz", default_step: float = 0.1) -> np.ndarray:
+    """``"START:STOP[:STEP]"`` [Hz] (``transfer --freq-hz``) → the frequencies, START + k STEP ≤ STOP."""
+    expected = (f"START:STOP[:STEP] in Hz, 0 < START <= STOP within [{B.FRF_FREQ_HZ[0]:g}, {B.FRF_FREQ_HZ[1]:g}], "
+                f"STEP in [{B.FRF_STEP_HZ[0]:g}, {B.FRF_STEP_HZ[1]:g}], e.g. 1:200:0.1")
+    parts = str(text).split(":")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise InputError(file, where, f"is {text!r}", expected) from None
+    if len(vals) == 2:
+        vals.append(default_step)
+    if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+        raise InputError(file, where, f"is {text!r}", expected)
+    a, b, step = vals
+    lo, hi = B.FRF_FREQ_HZ
+    if not (lo <= a <= b <= hi and B.FRF_STEP_HZ[0] <= step <= B.FRF_STEP_HZ[1]):
+        raise InputError(file, where, f"is {text!r}", expected)
+    n = math.floor((b - a) / step + 1e-9) + 1
+    return a + step * np.arange(n)

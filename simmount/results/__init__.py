@@ -14,5 +14,6 @@ from .optimize import OptimizeResult
 from .run import RunResult
 from .static import StaticResult
 from .study import StudyResult
+from .transfer import TransferResult
 
-__all__ = ["FrfResult", "ModesResult", "OptimizeResult", "RunResult", "StaticResult", "StudyResult"]
+__all__ = ["FrfResult", "ModesResult", "OptimizeResult", "RunResult", "StaticResult", "StudyResult", "TransferResult"]
