@@ -86,6 +86,8 @@ def modes(scenario=None, *, full: bool = False, check_dir=None):
     -------
     simmount.results.ModesResult
     """
+    from .damped_modes import MODELS, system_damped_modes
+    from .io.notes import frequency_domain_notes
     from .modes import coupled_modes, engine_rigid_modes, foundation_modes
     from .results.modes import ModesResult
     from .tra import tra_analysis
@@ -93,12 +95,15 @@ def modes(scenario=None, *, full: bool = False, check_dir=None):
     sc = _scenario(scenario)
     eng, fnd, cpl = engine_rigid_modes(sc.system), foundation_modes(sc.system), coupled_modes(sc.system)
     tra = tra_analysis(sc.system, sc.excitation.crank_axis)
+    damped = {m: system_damped_modes(sc.system, m) for m in MODELS}
     comparison = None
     if full:
         require_structure(sc)
         _prove(check_dir)
         comparison = _full_comparison(sc, cpl)
-    return ModesResult(sc.name, eng, fnd, cpl, tra, comparison)
+    orders = tuple(ld.order for ld in sc.excitation.order_loads())
+    return ModesResult(sc.name, eng, fnd, cpl, tra, comparison, damped=damped, orders=orders,
+                       speed_range_rpm=(sc.frf_speed.start, sc.frf_speed.stop), notes=tuple(frequency_domain_notes(sc)))
 
 
 def _full_comparison(sc, cpl) -> dict:

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 from . import interrupts
+from .cli_progress import ProgressBar, Ticker
 from .errors import InputError, OutputError, SimulationError
 
 EXIT_INPUT, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_MEMORY, EXIT_INTERNAL = 2, 3, 4, 1, 70
@@ -52,23 +53,32 @@ def cmd_modes(args) -> int:
     from dataclasses import replace
 
     from . import api
-    from .io import exports, report
-    from .io.paths import LOGS, new_written_output
+    from .io import exports, modes_report, report
+    from .io.paths import LOGS, check_output_dir, new_written_output
 
     sc = _load(args)
     exports.check_modes_exports(args)
-    res = api.modes(sc, full=args.full, check_dir=LOGS if args.full else None)
-    text = [
-        f"scenario: {sc.name} ({sc.path})",
+    if args.plot:
+        check_output_dir(LOGS)
+    with Ticker(sys.stderr, "solving the full FE model (Tables 1-2, Fig. 4)" if args.full else None):
+        res = api.modes(sc, full=args.full, check_dir=LOGS if args.full else None)
+    note = modes_report.energy_note(res.engine_rigid, res.coupled)
+    text = [f"scenario: {sc.name} ({sc.path})"] + [f"note: {n}" for n in res.notes] + [
         report.energy_table("Engine on rigid ground (6 modes)", res.engine_rigid, with_foundation=False),
         report.tra_text(res.tra),
         report.foundation_table(res.foundation),
-        report.energy_table(f"Coupled system, Eq. (11) ({sc.system.n_dof} DOF)", res.coupled),
+        report.energy_table(f"Coupled system, Eq. (11) ({sc.system.n_dof} DOF)", res.coupled)
+        + (f"\nnote: {note}" if note else ""),
+        modes_report.damped_text(res.damped),
+        modes_report.campbell_text(res),
     ]
     if args.full:
         written = [new_written_output(LOGS, parts, ".png", draw) for parts, draw in res.full_draws()]
         res = replace(res, pngs={"fig4_png": str(written[0]), "driving_point_png": str(written[1])})
         text += _full_text(res, written)
+    if args.plot:
+        res = replace(res, plots=tuple(res.plot(LOGS)[:2]))  # energy and Campbell (--full wrote its own)
+        text.append("\n".join(f"wrote {p}" for p in res.plots))
     exported = exports.modes_exports(sc, args)
     text += [exports.describe(w) for w in exported]
     if args.json:
@@ -150,26 +160,6 @@ def cmd_transfer(args) -> int:
         for w in exported:
             print(exports.describe(w))
     return 0
-
-
-class ProgressBar:
-    """A one-line progress bar with ETA on a terminal; silent otherwise."""
-
-    def __init__(self, stream):
-        self.stream = stream
-        self.active = stream.isatty()
-
-    def __call__(self, fraction: float, eta_s: float) -> None:
-        if not self.active:
-            return
-        n = int(30 * min(max(fraction, 0.0), 1.0))
-        self.stream.write(f"\r[{'#' * n}{'.' * (30 - n)}] {100 * fraction:5.1f} %  ETA {eta_s:5.1f} s ")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.active:
-            self.stream.write("\n")
-            self.stream.flush()
 
 
 def cmd_run(args) -> int:

@@ -44,10 +44,19 @@ class Seed:
     speed_rpm : float
     label : str
         E.g. ``"coupled mode 9 (engine pitch 72%, 28.36 Hz) x order 2"``.
+    freq_hz : float
+        The natural frequency met [Hz] (NaN if not a resonance).
+    order : float
+        The engine order meeting it (NaN if none).
+    mode : int
+        The mode's number, 1-based (0 if none).
     """
 
     speed_rpm: float
     label: str
+    freq_hz: float = float("nan")
+    order: float = float("nan")
+    mode: int = 0
 
 
 @dataclass(frozen=True)
@@ -122,7 +131,8 @@ def resonance_seeds(freq_hz, labels, orders, lo_rpm: float, hi_rpm: float, what:
         for r, (f, lab) in enumerate(zip(np.asarray(freq_hz, float), labels)):
             s = 60.0 * f / k
             if lo_rpm <= s <= hi_rpm:
-                out.append(Seed(float(s), f"{what} {r + 1} ({lab}, {f:.2f} Hz) x order {k:g}"))
+                out.append(Seed(float(s), f"{what} {r + 1} ({lab}, {f:.2f} Hz) x order {k:g}", float(f), float(k),
+                                r + 1))
     return tuple(sorted(out, key=lambda sd: sd.speed_rpm))
 
 
