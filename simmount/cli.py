@@ -206,11 +206,18 @@ def cmd_view(args) -> int:
 
 
 def cmd_static(args) -> int:
+    from dataclasses import replace
+
     from . import api
     from .io import report
+    from .io.paths import LOGS, check_output_dir
 
     sc = _load(args)
+    if args.plot:
+        check_output_dir(LOGS)
     res = api.static(sc)
+    if args.plot:
+        res = replace(res, plots=tuple(res.plot(LOGS)))
     if args.json:
         print(report.dumps(res.to_json()))
     else:
@@ -219,6 +226,8 @@ def cmd_static(args) -> int:
               "F: force on the foundation; r is the rubber's compression axis)"
               + ("" if sc.load_cases is not None else "; no [load_cases]: gravity alone") + "\n")
         print(report.static_text(res.cases, sc.system, res.limits))
+        for p in res.plots:
+            print(f"wrote {p}")
     return 0
 
 

@@ -267,27 +267,49 @@ def static_json(cases, system, limits=None) -> list:
     return out
 
 
+def _verdict(value: float, limit: float, checked: bool) -> str:
+    if not checked or not np.isfinite(value):
+        return "-"
+    return "pass" if value <= limit else "FAIL"
+
+
 def static_text(cases, system, limits=None) -> str:
-    """Per load case: the E/T's displacement and each mount's deflection, force and strains."""
+    """Per load case: the E/T's displacement and each mount's deflection, force and strains, each
+    limit of ``[optimize] limits`` marked pass or FAIL where the case checks it ("-": not checked)."""
     lines = []
+    if limits is not None:
+        lines += [f"limits ([optimize] limits): |d| <= {1e3 * limits.deflection:g} mm in the cases that check "
+                  f"\"deflection\", eps_c <= {100 * limits.compression_strain:g} % and gamma <= "
+                  f"{100 * limits.shear_strain:g} % in those that check \"strain\"; - : not checked in this case", ""]
+    else:
+        lines += ["no [optimize] limits in the scenario: nothing is checked", ""]
+    n_fail = 0
     for c in cases:
         x = c.engine_disp
+        head = (f"  {'mount':<10} {'|d| [mm]':>9} {'d_p':>8} {'d_q':>8} {'d_r [mm]':>9} {'F_p':>8} {'F_q':>8} "
+                f"{'F_r [N]':>9} {'eps_c [%]':>9} {'gamma [%]':>9}")
+        if limits is not None:
+            head += f" {'|d|':>5} {'eps_c':>5} {'gamma':>5}"
         lines += [
             (f"load case {c.case.name}: accel {np.round(c.case.accel_g, 4).tolist()} g, moment "
              f"{np.round(c.case.moment, 3).tolist()} N m (equilibrium residual {c.residual(system):.1e})"),
             (f"  E/T displacement x {1e3 * x[0]:+.3f} y {1e3 * x[1]:+.3f} z {1e3 * x[2]:+.3f} mm, roll "
              f"{1e3 * x[3]:+.3f} pitch {1e3 * x[4]:+.3f} yaw {1e3 * x[5]:+.3f} mrad"),
-            (f"  {'mount':<10} {'|d| [mm]':>9} {'d_p':>8} {'d_q':>8} {'d_r [mm]':>9} {'F_p':>8} {'F_q':>8} "
-             f"{'F_r [N]':>9} {'eps_c [%]':>9} {'gamma [%]':>9}"),
+            head,
         ]
         for i, m in enumerate(system.mounts):
             dl, fl = 1e3 * c.deflection_local[i], c.force_local[i]
-            flag = ""
-            if limits is not None and c.case.check_deflection and c.deflection_norm[i] > limits.deflection:
-                flag = "  > deflection limit"
-            lines.append(
-                f"  {m.name:<10} {1e3 * c.deflection_norm[i]:9.3f} {dl[0]:8.3f} {dl[1]:8.3f} {dl[2]:9.3f} "
-                f"{fl[0]:8.1f} {fl[1]:8.1f} {fl[2]:9.1f} {100 * c.compression_strain[i]:9.2f} "
-                f"{100 * c.shear_strain[i]:9.2f}{flag}")
+            row = (f"  {m.name:<10} {1e3 * c.deflection_norm[i]:9.3f} {dl[0]:8.3f} {dl[1]:8.3f} {dl[2]:9.3f} "
+                   f"{fl[0]:8.1f} {fl[1]:8.1f} {fl[2]:9.1f} {100 * c.compression_strain[i]:9.2f} "
+                   f"{100 * c.shear_strain[i]:9.2f}")
+            if limits is not None:
+                v = (_verdict(c.deflection_norm[i], limits.deflection, c.case.check_deflection),
+                     _verdict(c.compression_strain[i], limits.compression_strain, c.case.check_strain),
+                     _verdict(c.shear_strain[i], limits.shear_strain, c.case.check_strain))
+                n_fail += v.count("FAIL")
+                row += " " + " ".join(f"{t:>5}" for t in v)
+            lines.append(row)
         lines.append("")
+    if limits is not None:
+        lines.append(f"{n_fail} limit(s) FAILED" if n_fail else "every checked limit passes")
     return "\n".join(lines).rstrip()

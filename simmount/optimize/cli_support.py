@@ -15,6 +15,7 @@ from pathlib import Path
 from .. import resources
 from ..errors import OutputError
 from ..io.paths import LOGS, new_written_output
+from ..io.optimize_report import constraints_text
 from ..io.report import dumps as json_dumps
 from ..io.toml_write import dumps
 from .cases import optimal_scenario_dict, table5_text
@@ -118,7 +119,7 @@ def _print(sc, args, res, failure) -> None:
     print(f"scenario: {sc.name} ({sc.path})\n")
     print(table5_text(results))
     for r, w in zip(results, written):
-        print(f"\ncase {r.case}: worst constraint {r.to_json()['worst_constraint']}")
+        print("\n" + constraints_text(r.case, r.constraints))
         if w is not None:
             print(f"optimal design written to {w}  (try: simmount frf {w})")
         else:

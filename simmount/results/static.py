@@ -26,6 +26,8 @@ class StaticResult:
     system : simmount.model.MountSystem
     limits : simmount.io.optimize_settings limits or None
         The ``[optimize]`` deflection and strain limits the JSON's ``*_ok`` flags use.
+    plots : tuple of str
+        PNGs written by the CLI's ``--plot``.
     """
 
     scenario: str
@@ -33,6 +35,7 @@ class StaticResult:
     load_cases_given: bool
     system: object = field(repr=False)
     limits: object = field(default=None, repr=False)
+    plots: tuple = ()
 
     @property
     def mount_names(self) -> tuple:
@@ -44,7 +47,11 @@ class StaticResult:
 
         return {"scenario": self.scenario, "foundation": "rigid ground under the mounts",
                 "load_cases_given": self.load_cases_given,
-                "load_cases": report.static_json(self.cases, self.system, self.limits)}
+                "load_cases": report.static_json(self.cases, self.system, self.limits),
+                "limits": None if self.limits is None else {
+                    "deflection_m": self.limits.deflection, "compression_strain": self.limits.compression_strain,
+                    "shear_strain": self.limits.shear_strain},
+                "plots": [str(p) for p in self.plots]}
 
     def to_xarray(self):
         """Dataset over ``load_case``, ``mount``, ``axis`` (x, y, z), ``pqr`` (the mount's axes) and ``dof``."""
