@@ -97,16 +97,13 @@ def cmd_frf(args) -> int:
     from . import api
     from .io import exports, report
     from .io.paths import LOGS
-    from .io.speeds import parse_rpm_range
-
     sc = _load(args)
     if args.export:
         exports.check_export(args.export, "--export", exports.FRF_SUFFIXES)
         if sc.excitation.kind != "inline4_secondary":
             raise InputError("<command line>", "--export", f'is given with [excitation] kind = "{sc.excitation.kind}"',
                              'kind = "inline4_secondary": the UFF 58 export carries the 2nd order\'s FRFs only')
-    grid = parse_rpm_range(args.rpm) if args.rpm else None
-    res = api.frf(sc, speed_rpm=grid, damping=args.damping, force=args.force,
+    res = api.frf(sc, speed_rpm=args.rpm, damping=args.damping, force=args.force,
                   check_dir=LOGS if args.plot else None)
     if args.plot:
         res = replace(res, plots=tuple(res.plot(LOGS)))
