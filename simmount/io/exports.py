@@ -50,7 +50,7 @@ def export_modes(f: Foundation, path, title: str, precision: str = "double") -> 
     ids = node_numbers(f)
     fmt = file_format(p)
     if fmt == "uff":
-        from .uff import uff_modes_text, write_uff_modes_single
+        from .uff_write import uff_modes_text, write_uff_modes_single
 
         if precision == "single":
             write_new_file(p, lambda t: write_uff_modes_single(t, f, ids))

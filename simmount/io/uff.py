@@ -1,11 +1,12 @@
-"""Universal files (``.unv``/``.uff``): modal models in (datasets 15/2411, 55, 164) and out.
+"""Universal files (``.unv``/``.uff``): modal models in (datasets 15/2411, 55 or 2414, 164).
 
-Reading goes through pyuff (datasets 15, 2411, 164 and single-precision 55). Dataset 55
-with data type 4 (real, double precision, as datasets 58 and 2414 number it) is what
-simmount writes, because E13.5 keeps only 6 digits; pyuff 2.5 reads data types 2 and 5
-only, so such blocks are parsed here (`_double_55`): the same records, values split on
-blanks. Writing: dataset 164 (SI), 2411 (double-precision nodes) and 55 (normal modes,
-data type 4, or through pyuff's own writer with ``precision="single"``).
+Reading goes through pyuff (datasets 15, 2411, 164, 55 and 2414). Modes come from dataset 55
+(real normal modes, data type 2) or 2414 (analysis data: normal mode, data at nodes, data type 2
+or 4 double precision: what ``simmount modes --export`` writes, `simmount.io.uff_write`). A 2414
+mode's frequency is taken from its ID line 5 (``MODE k FREQUENCY f``, 17 digits) when that agrees
+with record 12's E13.5 field. Dataset 55 with data type 4 (real double, outside the 55
+definition: what simmount wrote before 2414) is still read, here (`_double_55`), since pyuff
+reads 55 only with data types 2 and 5.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from . import bounds as B
 from .modal_import import NodalModes
 from .units import UNIT_SYSTEMS, from_uff_factors
 
-EXPECTED = "a universal file with datasets 15 or 2411 (nodes), 55 (real normal modes) and 164 (units)"
+EXPECTED = "a universal file with datasets 15 or 2411 (nodes), 55 or 2414 (real normal modes) and 164 (units)"
+_FREQ_LINE = re.compile(r"MODE\s+(\d+)\s+FREQUENCY\s+(\S+)", re.IGNORECASE)
 _ANALYSIS = {0: "unknown", 1: "static", 3: "complex eigenvalue", 4: "transient", 5: "frequency response",
              6: "buckling", 7: "complex eigenvalue (2nd order)"}
 _DELIM = re.compile(r"^ {4}-1 *$", re.MULTILINE)
@@ -103,9 +105,9 @@ def read_uff_modes(path, wanted: set) -> NodalModes:
     if not blocks:
         raise InputError(path, "<file>", "holds no universal-file dataset (no '    -1' delimiters)", EXPECTED)
     types = [t for t, _ in blocks]
-    if 55 not in types:
+    if 55 not in types and 2414 not in types:
         found = ", ".join(str(t) for t in sorted(set(types)))
-        raise InputError(path, "<datasets>", f"holds datasets {found} but no 55 (mode shapes)", EXPECTED)
+        raise InputError(path, "<datasets>", f"holds datasets {found} but no 55 or 2414 (mode shapes)", EXPECTED)
     uff = pyuff.UFF(str(path))
     try:
         with contextlib.redirect_stdout(io.StringIO()):
@@ -118,7 +120,7 @@ def read_uff_modes(path, wanted: set) -> NodalModes:
     modes = []
     units = None
     for i, (t, body) in enumerate(blocks):
-        if t not in (15, 2411, 164, 55):
+        if t not in (15, 2411, 164, 55, 2414):
             continue  # 151 header, 58 functions, 82 trace lines, 2412 elements: not modal data
         k = sum(1 for tt in types[:i] if tt == t) + 1
         if t == 55 and body.split("\n")[6:7] and len(body.split("\n")[6].split()) >= 5 \
@@ -148,10 +150,51 @@ def read_uff_modes(path, wanted: set) -> NodalModes:
             if units is not None and u != units:
                 raise InputError(path, f"dataset 164 #{k}", f"declares {u.name} after {units.name}", "one unit system")
             units = u
+        elif t == 2414:
+            d = _from_2414(d, path, k)
+            if d is not None:
+                modes.append((d, k))
         else:
             _check_55(d, path, k)
             modes.append((d, k))
     return _nodal(path, wanted, coords, modes, units)
+
+
+def _from_2414(d: dict, path: Path, k: int) -> dict | None:
+    """A dataset 2414 (as pyuff reads it) in the layout of a dataset 55; None for analysis data that
+    are no normal modes at nodes (stresses, static results: skipped)."""
+    where = f"dataset 2414 #{k}"
+    if d.get("analysis_type") != 2 or d.get("dataset_location") != 1:
+        return None
+    if d.get("data_type") not in (2, 4):
+        raise InputError(path, where, f"has data type {d.get('data_type')}",
+                         "real data (type 2, or 4 double precision)")
+    ndv = d.get("number_of_data_values_for_the_data_component")
+    if ndv not in (3, 6):
+        raise InputError(path, where, f"has {ndv} values per node",
+                         "3 (translations) or 6 (translations and rotations) values per node")
+    try:
+        values = np.array([np.asarray(v, float)[:ndv] for v in d["data_at_node"]]).reshape(-1, ndv)
+    except (KeyError, ValueError) as e:
+        raise InputError(path, where, f"cannot be read ({e}): truncated or malformed",
+                         "a node line and its values per node") from None
+    freq = float(d.get("record12_field2", 0.0))
+    m = _FREQ_LINE.search(str(d.get("id5", "")))
+    if m:
+        try:
+            exact = float(m.group(2).replace("D", "E"))
+        except ValueError:
+            exact = None
+        if exact is not None and abs(exact - freq) <= 1e-5 * max(abs(freq), 1e-300):
+            freq = exact  # the ID line's 17 digits, consistent with record 12's E13.5
+    out = {"analysis_type": 2, "data_type": d["data_type"], "n_data_per_node": ndv,
+           "mode_n": int(d.get("record10_field6", k)), "freq": freq,
+           "modal_m": float(d.get("record12_field4", 0.0)), "modal_damp_vis": float(d.get("record12_field5", 0.0)),
+           "modal_damp_his": float(d.get("record12_field6", 0.0)), "id4": str(d.get("id4", "")),
+           "node_nums": np.asarray(d["node_nums"]).astype(np.int64)}
+    for j in range(3):
+        out[f"r{j + 1}"] = values[:, j]
+    return out
 
 
 def _nodal(path: Path, wanted: set, coords: dict, modes: list, units) -> NodalModes:
@@ -186,47 +229,3 @@ def _nodal(path: Path, wanted: set, coords: dict, modes: list, units) -> NodalMo
     names = tuple("" if str(d.get("id4", "")).strip().upper() in ("", "NONE") else str(d["id4"]).strip()
                   for d, _ in modes)
     return NodalModes(path, np.array(found, np.int64), xyz, shapes, freq, mm, zeta, units, names, len(all_nodes))
-
-
-def _f25(values) -> str:
-    """Values in 1P3D25.16 style, three to a line (the precision of dataset 2411)."""
-    vals = [f"{v:25.16E}" for v in values]
-    return "\n".join("".join(vals[i:i + 3]) for i in range(0, len(vals), 3))
-
-
-def uff_modes_text(f: Foundation, node_ids, title: str = "simmount foundation modes") -> str:
-    """Datasets 164 (SI), 2411 and 55 (data type 4) of the foundation's modes, mass-normalised."""
-    out = ["    -1", "   164", f"{1:10d}{'SI: Meter (newton)':>20s}{2:10d}",
-           _f25([1.0, 1.0, 1.0]), _f25([273.15]), "    -1", "    -1", "  2411"]
-    for g, p in zip(node_ids, f.points):
-        out += [f"{int(g):10d}{0:10d}{0:10d}{1:10d}", _f25(p)]
-    out.append("    -1")
-    phi = f.phi / np.sqrt(f.modal_mass)
-    for k in range(f.n_modes):
-        out += ["    -1", "    55", title[:80], "mass-normalised, SI (m, kg, s, N)", "NONE",
-                f.mode_name(k)[:80] or "NONE", f"MODE {k + 1:10d} FREQUENCY {f.freq_hz[k]:.16E}"[:80],
-                f"{1:10d}{2:10d}{2:10d}{8:10d}{4:10d}{3:10d}", f"{2:10d}{4:10d}{1:10d}{k + 1:10d}",
-                _f25([f.freq_hz[k], 1.0, f.damping_ratio[k], 0.0])]
-        for j, g in enumerate(node_ids):
-            out += [f"{int(g):10d}", _f25(phi[j, :, k])]
-        out.append("    -1")
-    return "\n".join(out) + "\n"
-
-
-def write_uff_modes_single(path, f: Foundation, node_ids) -> None:
-    """The same datasets through pyuff's own writer (dataset 15 nodes, 55 in E13.5: 6 digits)."""
-    import pyuff
-
-    phi = f.phi / np.sqrt(f.modal_mass)
-    ids = np.asarray(node_ids, int)
-    sets = [pyuff.prepare_164(units_code=1, units_description="SI: Meter (newton)", temp_mode=2, length=1.0,
-                              force=1.0, temp=1.0, temp_offset=273.15),
-            pyuff.prepare_15(node_nums=ids, def_cs=np.zeros(len(ids), int), disp_cs=np.zeros(len(ids), int),
-                             color=np.ones(len(ids), int), x=f.points[:, 0], y=f.points[:, 1], z=f.points[:, 2])]
-    for k in range(f.n_modes):
-        sets.append(pyuff.prepare_55(model_type=1, analysis_type=2, data_ch=2, spec_data_type=8, data_type=2,
-                                     n_data_per_node=3, r1=phi[:, 0, k], r2=phi[:, 1, k], r3=phi[:, 2, k],
-                                     load_case=1, mode_n=k + 1, freq=float(f.freq_hz[k]), modal_m=1.0,
-                                     modal_damp_vis=float(f.damping_ratio[k]), modal_damp_his=0.0, node_nums=ids,
-                                     id1="simmount foundation modes", id4=f.mode_name(k)[:80] or "NONE"))
-    pyuff.UFF(str(path)).write_sets(sets, mode="overwrite")

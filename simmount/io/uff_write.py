@@ -23,17 +23,20 @@ def d25(values) -> str:
     return "\n".join("".join(vals[i:i + 3]) for i in range(0, len(vals), 3))
 
 
+def e25(values) -> str:
+    """Values in 1P3E25.16, three to a line: 2411's double-precision layout with an E exponent, which
+    every reader of the 6E13.5 datasets (and pyuff's 2414 reader) parses."""
+    vals = [f"{v:25.16E}" for v in values]
+    return "\n".join("".join(vals[i:i + 3]) for i in range(0, len(vals), 3))
+
+
 def e13(values) -> str:
-    """Values in FORMAT(6E13.5) fields, each written with all 13 columns used (8 significant
-    digits for a positive number, 7 for a negative one: what a 13-column field can hold)."""
+    """Values in 6E13.5 fields, 7 significant digits each (``% .6E``, 13 columns with a blank or the
+    sign in front, so blank-splitting readers read them too)."""
     out = []
     for v in values:
-        v = float(v)
-        for digits in (7, 6, 5):
-            t = f"{v:.{digits}E}"
-            if len(t) <= 13:
-                out.append(f"{t:>13}")
-                break
+        t = f"{float(v):13.6E}"
+        out.append(t if len(t) == 13 else f"{float(v):13.5E}")
     return "".join(out)
 
 
@@ -68,8 +71,8 @@ def trace_lines_82(polylines, node_ids, name: str = "structure") -> list:
 
 def modes_2414(f: Foundation, node_ids, title: str) -> list:
     """One dataset 2414 per mode: analysis type 2 (normal mode), data at nodes, 3 DOF translation,
-    displacement, data type 4 (double), values in 1P3D25.16; record 12 gives frequency, eigenvalue,
-    modal mass 1 and viscous damping ratio (E13.5 fields, 8 digits), ID line 5 the frequency with 17."""
+    displacement, data type 4 (double), values in 1P3E25.16; record 12 gives frequency, eigenvalue,
+    modal mass 1 and viscous damping ratio (E13.5 fields, 7 digits), ID line 5 the frequency with 17."""
     out = []
     phi = f.phi / np.sqrt(f.modal_mass)
     for k in range(f.n_modes):
@@ -84,7 +87,7 @@ def modes_2414(f: Foundation, node_ids, title: str) -> list:
                 e13([0.0, fr, lam, 1.0, float(f.damping_ratio[k]), 0.0]),
                 e13([0.0] * 6)]
         for j, g in enumerate(node_ids):
-            out += [f"{int(g):10d}", d25(phi[j, :, k])]
+            out += [f"{int(g):10d}", e25(phi[j, :, k])]
         out.append("    -1")
     return out
 
@@ -93,6 +96,30 @@ def uff_modes_text(f: Foundation, node_ids, title: str = "simmount foundation mo
     """Datasets 164 (SI), 2411 (every point), 82 (the drawing lines) and 2414 (each mode, double)."""
     lines = UNITS_164 + nodes_2411(node_ids, f.points) + trace_lines_82(f.polylines, node_ids)
     return "\n".join(lines + modes_2414(f, node_ids, title)) + "\n"
+
+
+def write_uff_modes_single(path, f: Foundation, node_ids) -> None:
+    """``--export-precision single``: 164 and 15 (nodes) and one dataset 55 per mode (E13.5: 6 digits)
+    through pyuff's own writer, then the trace lines (82)."""
+    import pyuff
+
+    phi = f.phi / np.sqrt(f.modal_mass)
+    ids = np.asarray(node_ids, int)
+    sets = [pyuff.prepare_164(units_code=1, units_description="SI: Meter (newton)", temp_mode=2, length=1.0,
+                              force=1.0, temp=1.0, temp_offset=273.15),
+            pyuff.prepare_15(node_nums=ids, def_cs=np.zeros(len(ids), int), disp_cs=np.zeros(len(ids), int),
+                             color=np.ones(len(ids), int), x=f.points[:, 0], y=f.points[:, 1], z=f.points[:, 2])]
+    for k in range(f.n_modes):
+        sets.append(pyuff.prepare_55(model_type=1, analysis_type=2, data_ch=2, spec_data_type=8, data_type=2,
+                                     n_data_per_node=3, r1=phi[:, 0, k], r2=phi[:, 1, k], r3=phi[:, 2, k],
+                                     load_case=1, mode_n=k + 1, freq=float(f.freq_hz[k]), modal_m=1.0,
+                                     modal_damp_vis=float(f.damping_ratio[k]), modal_damp_his=0.0, node_nums=ids,
+                                     id1="simmount foundation modes", id4=f.mode_name(k)[:80] or "NONE"))
+    pyuff.UFF(str(path)).write_sets(sets, mode="overwrite")
+    traces = trace_lines_82(f.polylines, ids)
+    if traces:
+        with open(path, "a", encoding="ascii") as fh:
+            fh.write("\n".join(traces) + "\n")
 
 
 # dataset 58, records 8-10: specific data type and the length / force exponents of each quantity
