@@ -21,8 +21,11 @@ print(m.to_dataframe().head())
 # Forced response to the 2nd-order unbalance, modal damping (Eq. 14), flexible vs rigid foundation
 r = simmount.frf(sc, speed_rpm="600:6000:20", damping="modal")
 ds = r.to_xarray()
-peak = ds["mount_force_N"].sel(foundation="flexible").max("speed_rpm")
-print("peak transmitted force per mount [N]:", dict(zip(ds["mount"].values.tolist(), peak.values.round(1).tolist())))
+# the refined peaks (grid + every resonance speed, each refined), not the max of the 20 rpm grid
+peaks = {m: (round(p.value, 1), round(p.speed_rpm, 1)) for m, p in r.peaks.flexible.mount_force_N.items()}
+print("peak transmitted force per mount [N, at rpm]:", peaks)
+grid_max = ds["mount_force_N"].sel(foundation="flexible").max("speed_rpm")
+print("  the 20 rpm grid's maxima [N]:", dict(zip(ds["mount"].values.tolist(), grid_max.values.round(1).tolist())))
 at_3000 = ds["response_disp_m"].sel(foundation="flexible", speed_rpm=3000.0)
 print("passenger-compartment |z| at 3000 rpm [um]:", (1e6 * at_3000.values).round(3).tolist())
 
@@ -36,5 +39,6 @@ print(s.to_dataframe()[["deflection_norm_m", "compression_strain"]].round(5))
 
 # A 2 s run-up in Exudyn, not recorded; the same dict `simmount run --json` prints
 run = simmount.run(sc, duration_s=2.0, record=False)
-print("run complete:", run.complete, "- peak |F| [N]:", {k: round(v, 1) for k, v in run.to_json()["peak_mount_force_N"].items()})
+print("run complete:", run.complete, "- sweep peak |F| [N] (a 2 s sweep, not the steady state):",
+      {k: round(v, 1) for k, v in run.to_json()["peak_mount_force_N"].items()})
 print(json.dumps(run.to_json()["crosscheck"], default=float)[:200], "...")

@@ -101,10 +101,10 @@ def test_frf_plot_returns_figures_and_writes_only_when_given_a_directory(sc, tmp
     monkeypatch.chdir(tmp_path)
     res = simmount.frf(sc, speed_rpm="600:2000:100")
     figs = res.plot()
-    assert len(figs) == 2 and all(hasattr(f, "savefig") for f in figs)
+    assert len(figs) == 3 and all(hasattr(f, "savefig") for f in figs)  # forces, response points, isolation
     assert list(tmp_path.iterdir()) == []  # nothing written
     paths = res.plot(path=tmp_path / "figs")
-    assert len(paths) == 2 and all(p.is_file() and p.suffix == ".png" and p.parent == tmp_path / "figs"
+    assert len(paths) == 3 and all(p.is_file() and p.suffix == ".png" and p.parent == tmp_path / "figs"
                                    for p in paths)
     import matplotlib.pyplot as plt
 

@@ -17,5 +17,5 @@ def test_the_api_example_runs_and_writes_only_its_figures(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "first coupled modes [Hz]:" in r.stdout and "run complete: True" in r.stdout
     pngs = [Path(line.split(" ", 1)[1]) for line in r.stdout.splitlines() if line.startswith("wrote ")]
-    assert len(pngs) == 2 and all(p.is_file() and p.is_relative_to(tmp_path) for p in pngs)
+    assert len(pngs) == 3 and all(p.is_file() and p.is_relative_to(tmp_path) for p in pngs)
     assert sorted(p.name for p in tmp_path.iterdir()) == [pngs[0].parent.name]  # no logs/, no .rrd

@@ -44,11 +44,11 @@ def test_frf_json_and_plots(tmp_path):
     assert len(out["response_disp_m"]["passenger_centre"]) == 55
     assert set(out["rigid"]) >= {"mount_force_N", "response_disp_m"}
     pngs = sorted((tmp_path / "logs").glob("*.png"))
-    assert len(pngs) == 2 and all(p.read_bytes()[:4] == b"\x89PNG" for p in pngs)
+    assert len(pngs) == 3 and all(p.read_bytes()[:4] == b"\x89PNG" for p in pngs)  # forces, response, isolation
     # a second run writes new files, never over the first ones
     before = {p: p.stat().st_mtime_ns for p in pngs}
     assert simmount("frf", sc, "--rpm", "600:1000:200", "--plot", cwd=tmp_path).returncode == 0
-    assert len(list((tmp_path / "logs").glob("*.png"))) == 4
+    assert len(list((tmp_path / "logs").glob("*.png"))) == 6
     assert all(p.stat().st_mtime_ns == t for p, t in before.items())
 
 

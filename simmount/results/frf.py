@@ -167,18 +167,48 @@ class FrfResult:
                             index=pd.Index(np.asarray(self.speed_rpm, float), name="speed_rpm"),
                             columns=pd.MultiIndex.from_tuples(cols, names=["quantity", "foundation", "name"]))
 
+    def resonance_speeds(self) -> tuple:
+        """The coupled resonance speeds 60 f_n / k of every order inside the speed range
+        (`simmount.peaks.Seed`s; marked on the plots)."""
+        if self.coupled is None:
+            return ()
+        from ..peaks import resonance_seeds
+
+        s = self.speed_rpm
+        return resonance_seeds(self.coupled.freq_hz, self.coupled.labels, self.orders.orders, float(s[0]), float(s[-1]))
+
     def plot(self, path=None) -> list:
-        """Transmitted forces per mount (and the response points), flexible vs rigid (Figs. 5–10).
+        """Transmitted forces per mount, flexible vs rigid foundation (Figs. 5–10), the response
+        points' displacement and acceleration, the per-mount isolation, and for an engine each
+        order's forces; refined peaks and resonance speeds marked.
 
         ``path`` None: the matplotlib Figures (nothing written); a directory: PNGs written there
         (new names, as the CLI's ``--plot``), their paths returned.
         """
-        from ..plots.response import plot_mount_forces, plot_response_points
+        from ..plots.response import plot_isolation, plot_mount_forces, plot_orders, plot_response_points
 
-        fl, rg, name = self.flexible, self.rigid, self.scenario
+        fl, name = self.flexible, self.scenario
+        rg = None if self.rigid_ground else self.rigid
+        orders = self.orders.orders
+        res = self.resonance_speeds()
+        pk = self.peaks
+        what = "rigid ground" if self.rigid_ground else "flexible vs rigid foundation"
         draws = [(("frf", name, "mount-forces"),
-                  lambda p: plot_mount_forces(fl, rg, p, f"{name}: transmitted forces, flexible vs rigid foundation"))]
-        if fl.response_names:
+                  lambda p: plot_mount_forces(fl, rg, p, f"{name}: transmitted forces, {what}", orders, res,
+                                              pk.flexible.mount_force_N if pk else None,
+                                              pk.rigid.mount_force_N if pk and rg is not None else None))]
+        nvh = self.nvh or {}
+        if fl.response_names and "accel_m_s2" in nvh:
             draws.append((("frf", name, "response"),
-                          lambda p: plot_response_points(fl, rg, p, f"{name}: response points")))
+                          lambda p: plot_response_points(fl, rg, nvh["accel_m_s2"], nvh["rigid_accel_m_s2"], p,
+                                                         f"{name}: response points", orders, res,
+                                                         pk.flexible if pk else None)))
+        if "isolation_dB" in nvh:
+            draws.append((("frf", name, "isolation"),
+                          lambda p: plot_isolation(self.speed_rpm, nvh["isolation_dB"], fl.mount_names, p,
+                                                   f"{name}: per-mount isolation ({self.damping} damping)", orders,
+                                                   res)))
+        if len(orders) > 1:
+            draws.append((("frf", name, "orders"),
+                          lambda p: plot_orders(self.orders, p, f"{name}: transmitted force per engine order")))
         return figures(draws, path)
