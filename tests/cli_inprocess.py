@@ -52,7 +52,7 @@ def shipped(name: str) -> dict:
     d = tomllib.loads((SCENARIOS / name).read_text())
     f = d.get("foundation", {})
     for key in ("structure", "file"):
-        if key in f:
+        if key in f and not str(f[key]).startswith("builtin:"):  # a built-in name works from anywhere
             f[key] = str(SCENARIOS / f[key])
     return d
 

@@ -8,6 +8,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from simmount.cli import build_parser
@@ -98,3 +99,26 @@ def test_frequency_domain_commands_say_stops_are_ignored(tmp_path):
     for args in (["frf", bump, "--rpm", "600:1000:50"], ["modes", bump], ["transfer", bump, "--freq-hz", "1:5"]):
         r = cli(args, tmp_path)
         assert r.code == 0 and "nonlinear stops" in r.out and "ignored" in r.out, args
+
+
+def test_a_scenario_naming_the_builtin_structure_works_anywhere(tmp_path):
+    # inline3.toml names the structure "builtin:jeep": copied into an empty directory it still loads,
+    # to the same system as with the structure's path
+    from simmount.io.scenario import load_scenario
+    from simmount.modes import coupled_modes
+
+    copy = tmp_path / "elsewhere" / "my.toml"
+    copy.parent.mkdir()
+    text = (SCEN / "inline3.toml").read_text()
+    assert 'structure = "builtin:jeep"' in text
+    copy.write_text(text)
+    r = cli(["modes", copy], tmp_path)
+    assert r.code == 0, r.err
+    by_path = tmp_path / "by_path.toml"
+    by_path.write_text(text.replace('"builtin:jeep"', f'"{SCEN / "jeep_structure.toml"}"'))
+    np.testing.assert_array_equal(coupled_modes(load_scenario(copy).system).freq_hz,
+                                  coupled_modes(load_scenario(by_path).system).freq_hz)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('"builtin:jeep"', '"builtin:bus"'))
+    r = cli(["modes", bad], tmp_path)
+    assert r.code == 2 and len(r.err_lines) == 1 and "foundation.structure" in r.err and "builtin:jeep" in r.err

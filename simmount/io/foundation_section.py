@@ -107,6 +107,24 @@ def _referenced_file(t: Table, key: str, base: Path, what: str) -> Path:
     return path
 
 
+def _structure_file(t: Table, base: Path) -> Path:
+    """``structure``: a built-in name (``"builtin:jeep"``, `simmount.io.builtin`) or a path
+    relative to the scenario."""
+    from .builtin import builtin_structure, expected_text, is_builtin
+
+    what = f"a structure TOML file (docs/structure.md) or a built-in name ({expected_text()})"
+    value = t.str("structure")
+    if not is_builtin(value):
+        return _referenced_file(t, "structure", base, what)
+    path = builtin_structure(value)
+    if path is None:
+        raise t.error("structure", f"is {value!r}, no built-in structure of that name", expected_text())
+    if not path.is_file():
+        raise t.error("structure", f"is {value!r}, whose file {str(path)!r} is missing (the built-ins are the "
+                      "scenarios/ files of the source tree simmount runs from)", "a path to the structure file")
+    return path
+
+
 def _read_toml(path: Path, what: str) -> dict:
     """A TOML file other than the scenario (the structure), every failure an `InputError`."""
     try:
@@ -135,7 +153,7 @@ def _structure(t: Table, engine: Engine, mounts, base: Path, resp_pos: dict) -> 
                 raise t.error(f"attach_points_m.{name}", "is no mount's foundation_point",
                               "one of " + ", ".join(attach))
             attach[name] = p
-    path = _referenced_file(t, "structure", base, "a structure TOML file (docs/structure.md)")
+    path = _structure_file(t, base)
     params = parse_structure(Table(_read_toml(path, "a structure TOML file"), path))
     n = t.int("n_modes", 24, lo=1, hi=B.MAX_MODES)
     corr = t.str("correction", "none", choices=("none", "residual"))

@@ -37,7 +37,7 @@ def _rebase_paths(d: dict, src_dir: Path, dst_dir: Path) -> dict:
     """Point the written scenario's file references back at the originals."""
     f = d.get("foundation", {})
     for key in ("structure", "file"):
-        if key in f and not Path(f[key]).is_absolute():
+        if key in f and not Path(f[key]).is_absolute() and not str(f[key]).startswith("builtin:"):
             f[key] = os.path.relpath((src_dir / f[key]).resolve(), dst_dir.resolve())
     return d
 
