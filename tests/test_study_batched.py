@@ -6,6 +6,9 @@ Reference: `objective.evaluate` (designs) and the dataclass model built sample b
 eigenproblem, the scalar one with LAPACK's generalized driver (sygvd), the batched one
 with Cholesky + syevd; on these well-conditioned 30-DOF systems the results agree to a
 few 1e-14, and nothing else differs but the order of floating-point sums.
+
+The study's |RZ|max and peak forces are refined peaks (`simmount.study.batched_peaks`); their
+reference is the scalar peak finder (`simmount.response_peaks`) on the dataclass model.
 """
 
 from pathlib import Path
@@ -19,7 +22,7 @@ from simmount.optimize.constraints import constraint_values, exterior_penalty
 from simmount.optimize.objective import evaluate, response_amplitude
 from simmount.optimize.population import evaluate_designs
 from simmount.optimize.problem import build_problem
-from simmount.response import unbalance_response
+from simmount.response_peaks import response_peaks
 from simmount.study.model import study_model, system_for_sample
 from simmount.study.outputs import evaluate_outputs
 from simmount.study.sampling import monte_carlo
@@ -55,24 +58,35 @@ def test_tolerance_samples_match_the_dataclass_model(sc):
         s, unb, geom, _ = system_for_sample(sc, inputs, v)
         design = {n: geom[n] for n in problem.space.mount_names}
         g = constraint_values(s, design, problem.load_cases, problem.limits)
-        sp, z = response_amplitude(s, unb, problem.speed_rpm, problem.response_point)
-        f = unbalance_response(s, unb, sp).mount_force_magnitude().max(axis=1)
-        rz = z.max()
+        pk = response_peaks(s, unb.order_loads(), problem.speed_rpm)
+        rz = pk.response_disp_m[problem.response_point].value
+        f = [pk.mount_force_N[m].value for m in s.mount_names]
         pen = exterior_penalty(g, problem.weights)
-        np.testing.assert_allclose(got["rz_max_m"][b], rz, rtol=RTOL)
-        np.testing.assert_allclose(got["peak_force_N"][b], f, rtol=RTOL)
+        # refined peaks: the batched zoom stops when the parabola through its best samples promises
+        # < 1e-6 more, the scalar one at a 1e-3 rpm bracket; both converge to a few 1e-6 of the top
+        np.testing.assert_allclose(got["rz_max_m"][b], rz, rtol=1e-5)
+        np.testing.assert_allclose(got["peak_force_N"][b], f, rtol=1e-5)
+        # and the refined peak is never below what the grid and resonance speeds alone give
+        assert got["rz_max_m"][b] >= response_amplitude(s, unb, problem.speed_rpm, problem.response_point)[1].max()
         np.testing.assert_allclose(got["coupled_freq_hz"][b], coupled_modes(s).freq_hz[:12], rtol=RTOL)
         np.testing.assert_allclose(got["constraint_g"][b], [gi for gi, _ in g.values()], rtol=RTOL, atol=1e-13)
-        np.testing.assert_allclose(got["objective_m"][b], rz + pen, rtol=RTOL)
+        np.testing.assert_allclose(got["objective_m"][b], rz + pen, rtol=1e-5)  # as |RZ|max above
 
 
 def test_nominal_sample_is_the_scenario(sc):
-    """Every input at its nominal value reproduces `objective.evaluate` at the initial design."""
+    """Every input at its nominal value reproduces `objective.evaluate`'s penalty at the initial design,
+    with the scenario's refined |RZ|max (the optimiser's own |RZ| is the max over grid and resonance
+    speeds, unrefined)."""
     problem = build_problem(sc, 2)
     inputs = sc.study.random_inputs()
     model = study_model(sc, inputs, problem, None, 12)
-    got = evaluate_outputs(model, np.array([[i.nominal for i in inputs]]), ("objective_m",))
-    np.testing.assert_allclose(got["objective_m"][0], evaluate(problem, problem.space.initial).total, rtol=RTOL)
+    got = evaluate_outputs(model, np.array([[i.nominal for i in inputs]]), ("objective_m", "penalty_m", "rz_max_m"))
+    e = evaluate(problem, problem.space.initial)
+    np.testing.assert_allclose(got["penalty_m"][0], e.penalty, rtol=RTOL, atol=1e-20)
+    rz = response_peaks(sc.system, sc.excitation.order_loads(), problem.speed_rpm).response_disp_m[
+        problem.response_point].value
+    np.testing.assert_allclose(got["rz_max_m"][0], rz, rtol=1e-5)  # refined peaks, as above
+    np.testing.assert_allclose(got["objective_m"][0], got["rz_max_m"][0] + got["penalty_m"][0], rtol=1e-12)
 
 
 def test_unphysical_samples_are_flagged_not_evaluated(sc):

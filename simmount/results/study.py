@@ -23,6 +23,8 @@ class StudyResult:
     run, spec : the study's run (`simmount.study.run.StudyRun`) and ``[study]`` settings.
     plots : tuple of str
         PNGs written by the CLI's ``--plot``.
+    mode_names : tuple of str
+        The foundation's mode names (the plots name ``foundation.mode_freq_hz.k`` inputs by them).
     """
 
     summary: dict
@@ -30,6 +32,7 @@ class StudyResult:
     run: object = field(repr=False)
     spec: object = field(repr=False)
     plots: tuple = ()
+    mode_names: tuple = ()
 
     def to_json(self) -> dict:
         """The dict ``simmount study --json`` prints."""
@@ -81,12 +84,14 @@ class StudyResult:
                 add((out, "distribution"),
                     lambda p, y=y, out=out: plot_distribution(y, out, p, spec.limits.get(out)))
             if "sensitivity" in summary:
-                add((main, "tornado"), lambda p: plot_tornado(summary["sensitivity"][main], main, p))
+                add((main, "tornado"), lambda p: plot_tornado(summary["sensitivity"][main], main, p,
+                                                               mode_names=self.mode_names))
         elif kind == "sobol" and main in summary.get("sobol", {}):
-            add((main, "sobol"), lambda p: plot_sobol(summary["sobol"][main], main, p))
+            add((main, "sobol"), lambda p: plot_sobol(summary["sobol"][main], main, p, mode_names=self.mode_names))
         elif kind == "grid":
             ds = grid_dataset(run)
             axes = summary["grid"]["inputs"]
             z = ds[main].values
-            add((main, "map"), lambda p: plot_grid([ds[a].values for a in axes], axes, z, main, p))
+            add((main, "map"), lambda p: plot_grid([ds[a].values for a in axes], axes, z, main, p,
+                                                   mode_names=self.mode_names))
         return figures(draws, path)

@@ -108,7 +108,8 @@ def run_scenario_study(sc, kind="montecarlo", samples=None, workers=None, schedu
            "wall_s": round(run.wall_s, 3), "dataset": str(run.path), "scenario": sc.name,
            "base_samples": plan.base_n, "batch_size": plan.batch_size, "resumed_batches": run.resumed_batches,
            **summary}
-    return StudyResult(out, run.path, run, spec)
+    f = sc.system.foundation
+    return StudyResult(out, run.path, run, spec, mode_names=tuple(f.mode_name(k) for k in range(f.n_modes)))
 
 
 def study_command(sc, args, progress=None) -> int:

@@ -1,16 +1,19 @@
 """The outputs of a frequency-domain study, evaluated for a batch of samples.
 
 Each output is an array with the sample axis first (names and extra dimensions in
-`output_layout`); all come from one call of `optimize.batched.evaluate_batch`:
+`output_layout`); all come from one call of `batched_peaks.evaluate_refined` (the steps of
+`optimize.batched.evaluate_batch`, with the peaks refined):
 
 * ``rz_max_m``: |RZ|max of Eq. (15) — max |z| at the response point over the speed
-  grid and the resonance speeds inside it [m];
-* ``peak_force_N`` (mount): max over the same speeds of |f| = √Σ|f_k|² (Eq. 3) [N];
+  range: found on the grid plus the resonance speeds inside it, then refined by zooming
+  (`simmount.study.batched_peaks`, as `simmount.peaks` does for ``frf``) [m];
+* ``peak_force_N`` (mount): the refined max over the same range of |f| = √Σ|f_k|² (Eq. 3) [N];
 * ``coupled_freq_hz`` (mode): the lowest coupled natural frequencies (Eq. 11) [Hz];
 * ``static_deflection_m`` (load_case, mount): |x_m − x_mc| under each load case [m];
 * ``strain`` (strain_check): compression and shear strains of the checked mounts [-];
 * ``constraint_g`` (constraint): normalised constraints g = value / limit − 1 [-];
-* ``g_max``: the worst g; ``penalty_m``: Σ W(|g| + g); ``objective_m``: Eq. (15) [m];
+* ``g_max``: the worst g; ``penalty_m``: Σ W(|g| + g); ``objective_m``: Eq. (15) with the
+  refined |RZ|max [m];
 * ``valid``: the sample is physical (`model.valid_members`); the other outputs are
   NaN where it is not.
 """
@@ -21,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..optimize.batched import evaluate_batch
+from .batched_peaks import evaluate_refined
 from .model import StudyModel, apply_inputs, valid_members
 
 
@@ -54,7 +57,7 @@ def evaluate_outputs(model: StudyModel, values: np.ndarray, outputs) -> dict:
     ok = valid_members(p)
     if not ok.all():  # evaluate the nominal in their place, then blank them
         p = _replace_invalid(p, ok, model)
-    r = evaluate_batch(model.ctx, p, forces="peak_force_N" in outputs)
+    r = evaluate_refined(model.ctx, p, forces="peak_force_N" in outputs)
     keys = model.ctx.constraint_keys()
     out = {}
     for name in outputs:
