@@ -184,3 +184,14 @@ def damping_disagreements(peaks: FrfPeaks) -> list:
                 if max(ratio, 1 / ratio) > DISAGREEMENT:
                     out.append((ch, name, p, q, ratio))
     return out
+
+
+def steady_state_peaks(system: MountSystem, excitation, lo_rpm: float, hi_rpm: float, damping: str = "modal",
+                       step_rpm: float = 10.0) -> ResponsePeaks | None:
+    """The steady-state (Eq. 14) refined peaks over a run-up's speed range, to print beside its
+    sweep peaks; None for a constant-speed run (no range)."""
+    lo, hi = min(lo_rpm, hi_rpm), max(lo_rpm, hi_rpm)
+    if hi - lo < 1e-9:
+        return None
+    grid = np.append(np.arange(lo, hi, step_rpm), hi)
+    return response_peaks(system, tuple(excitation.order_loads()), grid, damping)

@@ -38,6 +38,26 @@ class RunReport:
     history: TimeHistory | None = field(default=None, repr=False)
     orders: runup_orders.RunOrders | None = field(default=None, repr=False)
     orders_wall_s: float = 0.0
+    steady_peaks: object = field(default=None, repr=False)  # `response_peaks.ResponsePeaks` of the range
+
+    def sweep_rate_rpm_s(self) -> float:
+        """The run-up's mean sweep rate (stop − start) / duration [rpm/s]."""
+        p = self.settings.speed_profile()
+        return float((p.speed_rpm[-1] - p.speed_rpm[0]) / p.duration_s)
+
+    def _peak_at(self, i: int, force: bool):
+        """Where the sweep peak of mount / point ``i`` happened [rpm], or None without a history."""
+        h = self.history
+        if h is None or not h.n_samples:
+            return None
+        v = h.mount_force_magnitude()[i] if force else np.sqrt(np.sum(h.response_disp[i] ** 2, axis=0))
+        return float(h.rpm[int(np.argmax(v))])
+
+    def _steady(self, force: bool, name: str):
+        sp = self.steady_peaks
+        if sp is None:
+            return None
+        return (sp.mount_force_N if force else sp.response_disp_m).get(name)
 
     def to_json(self) -> dict:
         s = self.settings
@@ -64,6 +84,14 @@ class RunReport:
             },
             "peak_mount_force_N": self.peak_mount_force_N,
             "peak_response_disp_m": self.peak_response_disp_m,
+            "peaks_note": ("peak_* are sweep peaks of this run-up (max over the run of the instantaneous |F(t)|, "
+                           "|u(t)|), not steady-state amplitudes: a sweep crosses a lightly damped resonance before "
+                           "its response builds up; steady_state_peaks are Eq. 14's refined peaks over the same "
+                           "speed range and damping model (|F| = sqrt(sum_k |f_k|^2), vertical |z|)"),
+            "sweep_rate_rpm_s": self.sweep_rate_rpm_s(),
+            "steady_state_peaks": None if self.steady_peaks is None else {
+                "mount_force_N": {k: p.to_json() for k, p in self.steady_peaks.mount_force_N.items()},
+                "response_disp_m": {k: p.to_json() for k, p in self.steady_peaks.response_disp_m.items()}},
             "crosscheck": self.crosscheck,
             "nonlinear": self.nonlinear,
             "versions": self.versions,
@@ -81,10 +109,18 @@ class RunReport:
             f"{self.wall_s:.2f} s (Exudyn integration {self.integration_wall_s:.2f} s, recording "
             f"{self.record_wall_s:.2f} s)",
         ]
-        for k, v in self.peak_mount_force_N.items():
-            lines.append(f"  peak |F| mount {k}: {v:.1f} N")
-        for k, v in self.peak_response_disp_m.items():
-            lines.append(f"  peak |u| {k}: {v:.3e} m")
+        if self.peak_mount_force_N:
+            lines.append(f"  peaks: sweep peaks of this run-up ({self.sweep_rate_rpm_s():.0f} rpm/s mean sweep rate; a "
+                         "sweep crosses a lightly damped resonance before it builds up), beside the steady-state "
+                         "Eq. 14 peak over the same range (refined, same damping)")
+        for i, (k, v) in enumerate(self.peak_mount_force_N.items()):
+            at, st = self._peak_at(i, True), self._steady(True, k)
+            lines.append(f"  peak |F| mount {k}: {v:.1f} N (sweep peak{f' at {at:.0f} rpm' if at else ''})"
+                         + (f"; steady state {st.value:.1f} N at {st.speed_rpm:.1f} rpm" if st else ""))
+        for j, (k, v) in enumerate(self.peak_response_disp_m.items()):
+            at, st = self._peak_at(j, False), self._steady(False, k)
+            lines.append(f"  peak |u| {k}: {v:.3e} m (sweep peak{f' at {at:.0f} rpm' if at else ''})"
+                         + (f"; steady state |z| {st.value:.3e} m at {st.speed_rpm:.1f} rpm" if st else ""))
         cc = self.crosscheck
         if cc:
             if "eig_max_rel_err" in cc:
@@ -141,17 +177,19 @@ def summary_markdown(r: RunReport) -> str:
         f"{p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm ({s.profile}) in {p.duration_s:g} s, "
         f"{s.damping} damping, {s.solver} h = {1e3 * s.step():.3g} ms",
         "",
-        "## Peaks\n\n| channel | peak | at |\n|---|---|---|",
+        f"## Peaks\n\nSweep peaks of this run-up ({r.sweep_rate_rpm_s():.0f} rpm/s mean sweep rate): a sweep crosses "
+        "a lightly damped resonance before its response builds up, so they are below the steady-state "
+        "Eq. 14 peaks over the same range and damping (refined: grid + resonance speeds, zoomed).\n",
+        "| channel | sweep peak | at | steady state (Eq. 14) | at |\n|---|---|---|---|---|",
     ]
-    h = r.history
-    fm = h.mount_force_magnitude() if h is not None and h.n_samples else None
-    um = np.sqrt(np.sum(h.response_disp**2, axis=1)) if fm is not None else None
     for i, (k, v) in enumerate(r.peak_mount_force_N.items()):
-        at = f"{h.rpm[int(np.argmax(fm[i]))]:.0f} rpm" if fm is not None else ""
-        lines.append(f"| {k} \\|F\\| | {v:.2f} N | {at} |")
+        at, st = r._peak_at(i, True), r._steady(True, k)
+        lines.append(f"| {k} \\|F\\| | {v:.2f} N | {f'{at:.0f} rpm' if at else ''} | "
+                     + (f"{st.value:.2f} N | {st.speed_rpm:.1f} rpm |" if st else " | |"))
     for j, (k, v) in enumerate(r.peak_response_disp_m.items()):
-        at = f"{h.rpm[int(np.argmax(um[j]))]:.0f} rpm" if um is not None else ""
-        lines.append(f"| {k} \\|u\\| | {1e6 * v:.3g} µm | {at} |")
+        at, st = r._peak_at(j, False), r._steady(False, k)
+        lines.append(f"| {k} \\|u\\| | {1e6 * v:.3g} µm | {f'{at:.0f} rpm' if at else ''} | "
+                     + (f"\\|z\\| {1e6 * st.value:.4g} µm | {st.speed_rpm:.1f} rpm |" if st else " | |"))
     checks = [(k, r.crosscheck[k]) for k in CROSSCHECK_TARGETS if isinstance(r.crosscheck.get(k), float)]
     if checks:
         lines.append("\n## Cross-checks\n\n| check | value | target | |\n|---|---|---|---|")

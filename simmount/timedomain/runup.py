@@ -255,6 +255,9 @@ def run(
                              + f"\n\n**INCOMPLETE: {error}** during {phase}, at t = {t_now:.4g} s simulated\n")
         raise
 
+    from ..response_peaks import steady_state_peaks
+
+    steady = steady_state_peaks(system, unbalance, profile.speed_rpm.min(), profile.speed_rpm.max(), settings.damping)
     report = RunReport(
         scenario=name,
         rrd=rrd,
@@ -276,6 +279,7 @@ def run(
         history=hist if keep_history else None,
         orders=ro,
         orders_wall_s=orders_wall,
+        steady_peaks=steady,
     )
     if recorder is not None:
         tr = time.perf_counter()
