@@ -209,6 +209,7 @@ def static(scenario=None):
     -------
     simmount.results.StaticResult
     """
+    from .io.notes import frequency_domain_notes
     from .results.static import StaticResult
     from .static import GRAVITY, static_equilibrium
 
@@ -217,7 +218,8 @@ def static(scenario=None):
     design = {n: (d.shape_factor, d.diameter) for n, d in sc.mount_design.items()}
     result = static_equilibrium(sc.system, cases, design)
     limits = sc.optimize.limits if sc.optimize is not None else None
-    return StaticResult(sc.name, tuple(result), sc.load_cases is not None, sc.system, limits)
+    return StaticResult(sc.name, tuple(result), sc.load_cases is not None, sc.system, limits,
+                        notes=tuple(frequency_domain_notes(sc)))
 
 
 def run(scenario=None, *, duration_s=None, rpm=None, record: bool = True, out=None, force: bool = False,

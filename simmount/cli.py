@@ -1,6 +1,6 @@
 """Command line: parse, call the Python API (`simmount.api`), print. No physics here.
 
-Exit codes: 0 done; 2 bad input (one line naming the file, the field and what was
+Exit codes: 0 done (also when the reader of stdout left early: ``simmount modes | head -1``); 2 bad input (one line naming the file, the field and what was
 expected), a resource estimate past its limit (``--force`` runs it anyway) or an
 output that cannot be created; 3 a simulation that stopped (divergence, a mount past
 its stop); 4 an output that could not be written (full disk, I/O error); 1 out of
@@ -219,6 +219,8 @@ def cmd_static(args) -> int:
         print(report.dumps(res.to_json()))
     else:
         print(f"scenario: {sc.name} ({sc.path})")
+        for n in res.notes:
+            print(f"note: {n}")
         print("static equilibrium on the mounts over rigid ground (d: mount deflection along p, q, r; "
               "F: force on the foundation; r is the rubber's compression axis)"
               + ("" if sc.load_cases is not None else "; no [load_cases]: gravity alone") + "\n")

@@ -96,7 +96,8 @@ def test_static_marks_each_limit(tmp_path):
 
 def test_frequency_domain_commands_say_stops_are_ignored(tmp_path):
     bump = SCEN / "nonlinear_bumpstop.toml"
-    for args in (["frf", bump, "--rpm", "600:1000:50"], ["modes", bump], ["transfer", bump, "--freq-hz", "1:5"]):
+    for args in (["frf", bump, "--rpm", "600:1000:50"], ["modes", bump], ["transfer", bump, "--freq-hz", "1:5"],
+                 ["static", bump]):
         r = cli(args, tmp_path)
         assert r.code == 0 and "nonlinear stops" in r.out and "ignored" in r.out, args
 

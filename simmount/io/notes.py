@@ -1,4 +1,5 @@
-"""Notes the frequency-domain commands print about what they leave out of a scenario."""
+"""Notes the frequency-domain commands (and ``static``, linear too) print about what they leave out
+of a scenario."""
 
 from __future__ import annotations
 
@@ -8,5 +9,5 @@ def frequency_domain_notes(sc) -> list:
     stops = [name for name, nl in (getattr(sc, "nonlinear", None) or {}).items() if nl is not None and nl.any()]
     if not stops:
         return []
-    return [f"the nonlinear stops of {', '.join(stops)} ([[mounts]] nonlinear) are ignored here: the frequency "
-            "domain uses the linear mount rates; `simmount run` includes them"]
+    return [f"the nonlinear stops of {', '.join(stops)} ([[mounts]] nonlinear) are ignored here: this command "
+            "uses the linear mount rates; `simmount run` includes them"]

@@ -28,6 +28,8 @@ class StaticResult:
         The ``[optimize]`` deflection and strain limits the JSON's ``*_ok`` flags use.
     plots : tuple of str
         PNGs written by the CLI's ``--plot``.
+    notes : tuple of str
+        What the static solution leaves out of the scenario (nonlinear stops: linear rates here).
     """
 
     scenario: str
@@ -36,6 +38,7 @@ class StaticResult:
     system: object = field(repr=False)
     limits: object = field(default=None, repr=False)
     plots: tuple = ()
+    notes: tuple = ()
 
     @property
     def mount_names(self) -> tuple:
@@ -51,7 +54,7 @@ class StaticResult:
                 "limits": None if self.limits is None else {
                     "deflection_m": self.limits.deflection, "compression_strain": self.limits.compression_strain,
                     "shear_strain": self.limits.shear_strain},
-                "plots": [str(p) for p in self.plots]}
+                "plots": [str(p) for p in self.plots], "notes": list(self.notes)}
 
     def to_xarray(self):
         """Dataset over ``load_case``, ``mount``, ``axis`` (x, y, z), ``pqr`` (the mount's axes) and ``dof``."""
