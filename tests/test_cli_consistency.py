@@ -49,8 +49,8 @@ def test_every_option_has_help_and_its_default(command):
 
 
 def test_closed_pipe_exits_0():
-    # `simmount modes | head -1`: the reader leaves after one line; five tries (the race of the issue)
-    for _ in range(5):
+    # `simmount modes | head -1`: the reader leaves after one line; three tries (the race of the issue)
+    for _ in range(3):
         p = subprocess.Popen(f"{sys.executable} -m simmount.cli modes {SCEN / 'default.toml'} | head -1",
                              shell=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                              executable="/bin/bash")

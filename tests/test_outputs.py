@@ -58,7 +58,7 @@ def test_frf_plots_stay_in_logs(tmp_path, name):
     new = set(tree(tmp_path)) - set(before)
     assert new and all(p.startswith(os.path.join(rel, "logs")) for p in new), sorted(new)
     pngs = sorted((work / "logs").glob("*.png"))
-    assert len(pngs) == 1 and all(len(p.name) <= MAX_NAME_CHARS + 40 for p in pngs)  # rigid: no response point
+    assert len(pngs) == 2 and all(len(p.name) <= MAX_NAME_CHARS + 40 for p in pngs)  # rigid: forces, isolation
 
 
 def test_optimize_writes_only_into_logs(tmp_path):

@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..model import Foundation
 from . import bounds as B
 from .modal_import import NodalModes
 from .units import UNIT_SYSTEMS, from_uff_factors
