@@ -118,7 +118,8 @@ def response_peaks(system: MountSystem, loads, grid_rpm, damping: str = "modal",
     seeds = seeds_for(system, orders, float(grid.min()), float(grid.max()), rigid)
 
     def evaluate(s):
-        return channel_values(_parts(system, loads, s, damping, rigid, mats))
+        with np.errstate(divide="ignore", invalid="ignore"):  # an undamped resonance hit exactly: inf, reported
+            return channel_values(_parts(system, loads, s, damping, rigid, mats))
 
     peaks = find_peaks(evaluate, grid, seeds)
     nm = len(system.mounts)

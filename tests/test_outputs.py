@@ -214,7 +214,7 @@ def test_stdout_on_a_full_disk(tmp_path):
 def test_interrupt_while_writing_a_plot_leaves_no_partial_file(tmp_path, monkeypatch):
     import simmount.plots.response as pr
 
-    def half_then_interrupted(flex, rigid, path, title=""):
+    def half_then_interrupted(flex, rigid, path, *args, **kwargs):  # plot_mount_forces, cut short
         path.write_bytes(b"\x89PNG half")
         raise KeyboardInterrupt
 

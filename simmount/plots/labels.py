@@ -45,6 +45,8 @@ def field_label(field: str, mode_names=()) -> tuple:
                 "shape_factor": ("shape factor", "-", 1.0), "diameter_m": ("diameter", "mm", 1e3),
                 "stiffness_N_per_m": ("stiffness", "kN/m", 1e-3)}.get(key, (key, "", 1.0))
         return f"mount {i} {what[0]}{comp} [{what[1]}]", what[2]
+    if field == "foundation.mode_freq_hz.*":
+        return "foundation mode frequencies (every mode, one group) [Hz]", 1.0
     m = re.fullmatch(r"foundation\.mode_freq_hz\.(\d+)", field)
     if m:
         k = int(m.group(1))

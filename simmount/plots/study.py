@@ -53,7 +53,7 @@ def plot_sobol(indices: dict, output: str, path: Path, top: int = 15, title: str
     ax.invert_yaxis()
     ax.set_xlabel("Sobol index")
     ax.grid(True, axis="x", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="lower right")
     return finish(fig, path, title or f"Sobol indices of {output_label(output)[0].split(' [')[0]}")
 
 
