@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..kinematics import transformation_matrix
 from ..optimize import batched as bt
 from ..peaks import MIN_WIDTH_RPM
 
@@ -56,8 +57,8 @@ def refine(evaluate, rpm, valid, values, top: int = TOP) -> np.ndarray:
 
     Parameters
     ----------
-    evaluate : callable(rpm (B, P)) -> ndarray, shape (B, C, P)
-        The channels at each member's own speeds [rpm].
+    evaluate : callable(rpm (B, C, P)) -> ndarray, shape (B, C, P)
+        Channel k of each member at its own speeds ``rpm[:, k]`` [rpm].
     rpm, valid : ndarray, shape (B, S)
         Seed speeds (grid and resonances) and which of them count (`speeds_with_resonances`).
     values : ndarray, shape (B, C, S)
@@ -73,8 +74,7 @@ def refine(evaluate, rpm, valid, values, top: int = TOP) -> np.ndarray:
             break
         frac = np.linspace(0.0, 1.0, N_ZOOM)
         x = lo[..., None] + width[..., None] * frac  # (B, C, T, Z)
-        y = evaluate(x.reshape(b, -1)).reshape(b, c, c, t, N_ZOOM)
-        y = y[:, np.arange(c), np.arange(c)]  # channel k at its own brackets: (B, C, T, Z)
+        y = evaluate(x.reshape(b, c, -1)).reshape(b, c, t, N_ZOOM)
         j = np.argmax(y, axis=3)
         ymax = np.take_along_axis(y, j[..., None], axis=3)[..., 0]
         xmax = np.take_along_axis(x, j[..., None], axis=3)[..., 0]
@@ -101,6 +101,7 @@ def refined_rz(ctx, p, omega_n, u, rpm, valid, z) -> np.ndarray:
     part = (ctx.phi_response @ u[:, :n, :]) * bt.engine_load_modal(p, u)  # (B, N)
 
     def evaluate(x):
+        x = x[:, 0]
         zr, zi = bt.modal_sum(part, omega_n, p.zeta, 2.0 * x * (2 * np.pi / 60.0))
         return (np.hypot(zr, zi) * bt.second_order_amplitude(p, x))[:, None, :]
 
@@ -109,8 +110,23 @@ def refined_rz(ctx, p, omega_n, u, rpm, valid, z) -> np.ndarray:
 
 def refined_forces(ctx, p, k_m, omega_n, u, rpm, valid, f) -> np.ndarray:
     """Peak |f| of every member and mount [N], shape (B, n_mounts): the seeds of
-    `optimize.batched.batched_mount_forces` refined."""
-    return refine(lambda x: bt.batched_mount_forces(ctx, p, k_m, omega_n, u, x), rpm, valid, f, top=2)
+    `optimize.batched.batched_mount_forces` refined, each mount at its own brackets only."""
+    b, nm = p.size, p.offset.shape[1]
+    n = ctx.modal_mass.size
+    # the modal force participations of `optimize.batched.batched_mount_forces`, kept per mount
+    t = transformation_matrix(p.offset)
+    bu = -(ctx.phi_mount.reshape(nm * 3, n) @ u[:, :n, :]).reshape(b, nm, 3, -1)
+    bu = bu + u[:, None, n : n + 3, :] + t @ u[:, None, n + 3 :, :]
+    fu = (k_m @ bu) * bt.engine_load_modal(p, u)[:, None, None, :]  # (B, nm, 3, N)
+
+    def evaluate(x):  # x (B, nm, P): mount k at x[:, k]
+        out = np.empty_like(x)
+        for k in range(nm):
+            fr, fi = bt.modal_sum(fu[:, k], omega_n, p.zeta, 2.0 * x[:, k] * (2 * np.pi / 60.0))  # (B, 3, P)
+            out[:, k] = np.sqrt((fr * fr + fi * fi).sum(axis=1)) * bt.second_order_amplitude(p, x[:, k])
+        return out
+
+    return refine(evaluate, rpm, valid, f)
 
 
 def evaluate_refined(ctx, p, forces: bool) -> dict:
