@@ -127,8 +127,22 @@ class FrfResult:
                                                         strict=True)])
         force = lambda r: r.mount_force_magnitude()  # noqa: E731
         vert = lambda r: r.response_vertical()  # noqa: E731
+        nvh = {}
+        if self.nvh is not None:
+            v = self.nvh
+            nvh = {
+                "response_accel_m_s2": (("foundation", "response_point", "speed_rpm"),
+                                        np.stack([v["accel_m_s2"], v["rigid_accel_m_s2"]]),
+                                        {"units": "m/s^2", "description": "vertical acceleration, overall"}),
+                "isolation_dB": (("foundation", "mount", "speed_rpm"),
+                                 np.stack([v["isolation_dB"], v["rigid_isolation_dB"]]),
+                                 {"units": "dB", "description": "20 log10(held / transmitted |F|), docs/nvh.md"}),
+                "held_mount_force_N": (("mount", "speed_rpm"), v["held_force_N"],
+                                       {"units": "N", "description": "|F| of a rigidly held E/T"}),
+            }
         return xr.Dataset(
             {
+                **nvh,
                 "excitation_freq_hz": (("speed_rpm",), fl.freq_hz, {"units": "Hz"}),
                 "mount_force_N": (("foundation", "mount", "speed_rpm"), both(force),
                                   {"units": "N", "description": "|f| = sqrt(sum_k |f_k|^2), Eq. (3), overall"}),
