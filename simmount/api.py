@@ -179,22 +179,12 @@ def frf(scenario=None, *, speed_rpm=None, damping: str = "modal", force: bool = 
 
 
 def transfer(scenario=None, *, freq_hz=None, inputs=("Fz",), damping: str = "modal", force: bool = False):
-    """Transfer functions per unit force or moment at the E/T CG (``simmount transfer``): force
-    transmissibility of each mount, receptance, mobility and accelerance of the CG and of every
-    response point.
+    """FRFs per unit force or moment at the E/T CG (``simmount transfer``): each mount's force
+    transmissibility, the receptance, mobility and accelerance of the CG and the response points.
 
-    Parameters
-    ----------
-    freq_hz : str or array_like, optional
-        ``"START:STOP[:STEP]"`` [Hz] as ``--freq-hz`` (default ``"1:200:0.1"``), or the frequencies.
-    inputs : sequence of str
-        Loads at the CG among ``Fx, Fy, Fz, Mx, My, Mz`` (default the vertical force, the paper's
-        Fig. 4), or ``("all",)``.
-    damping : {"modal", "physical"}
-
-    Returns
-    -------
-    simmount.results.TransferResult
+    ``freq_hz``: ``"START:STOP[:STEP]"`` [Hz] as ``--freq-hz`` (default ``"1:200:0.1"``) or the
+    frequencies; ``inputs``: among ``Fx, Fy, Fz, Mx, My, Mz`` (default ``Fz``, Fig. 4) or ``("all",)``.
+    Returns a `simmount.results.TransferResult`.
     """
     from .transfer_cli import scenario_transfer
 
