@@ -254,8 +254,11 @@ def _common(p, json=True, plot=True) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="simmount", description=__doc__.splitlines()[0] if __doc__ else None,
-                                formatter_class=_Help)
+    p = argparse.ArgumentParser(prog="simmount", formatter_class=_Help,
+                                description="engine-mount systems on a flexible foundation (Lee, Yim & Lee 2001): "
+                                            "modes, forced response, transfer functions, static loads, Exudyn "
+                                            "run-ups, optimisation, design studies",
+                                epilog="simmount COMMAND --help: the command's options and defaults")
     p.add_argument("--version", action="version", version=version_text(), help="print the version and exit")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     force = {"action": "store_true", "help": "run even past the resource limits (estimated steps, memory, file size)"}
