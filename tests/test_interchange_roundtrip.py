@@ -49,8 +49,8 @@ def _read_back(tmp_path, reference, suffix: str, extra=(), **keys):
 
 
 def test_uff_round_trip(tmp_path, reference):
-    """Dataset 55 data type 4 and 2411 at 17 significant digits (E25.16): a double survives
-    exactly, so 1e-9 holds with 5 orders to spare (measured: 0)."""
+    """Datasets 2414 (data type 4, the frequency from ID line 5) and 2411 at 17 significant digits
+    (E25.16): a double survives exactly, so 1e-9 holds with 5 orders to spare (measured: 0)."""
     sc2, errs = _read_back(tmp_path, reference, ".unv")
     assert max(errs) < 1e-9, errs
     np.testing.assert_array_equal(sc2.system.foundation.damping_ratio, reference[0].system.foundation.damping_ratio)

@@ -7,7 +7,7 @@ import pyuff
 
 from simmount.io.scenario import load_scenario
 from tests import uff_spec
-from tests.cli_inprocess import SCENARIOS, cli
+from tests.cli_inprocess import SCENARIOS, cli, shipped, write
 
 
 @pytest.fixture(scope="module")
@@ -98,3 +98,17 @@ def test_frf_export_against_the_format_definition(tmp_path):
         assert mine["spacing"] == 1 and mine["num_pts"] == 99
         np.testing.assert_allclose(mine["x"], np.arange(1, 50.25, 0.5), rtol=1e-12)
         np.testing.assert_array_equal(mine["data"], p["data"])  # both read the same E20.12 columns
+
+
+def test_a_2414_mode_without_a_named_node_is_refused(double_export, tmp_path):
+    # 2414's note 8: no entry is not zero; drop node 4 (passenger_centre) from the first mode
+    lines = double_export.read_text().split("\n")
+    start = lines.index("  2414")
+    k = next(i for i in range(start + 14, len(lines)) if lines[i].strip() == "4")
+    bad = tmp_path / "bad.unv"
+    bad.write_text("\n".join(lines[:k] + lines[k + 2:]))
+    d = shipped("default.toml")
+    d["foundation"] = {"kind": "file", "file": str(bad),
+                       "nodes": {"mount1": 1, "mount2": 2, "mount3": 3, "passenger_centre": 4}}
+    r = cli(["modes", write(d, tmp_path / "s.toml")], tmp_path)
+    assert r.code == 2 and len(r.err_lines) == 1 and "dataset 2414 #1" in r.err and "node 4" in r.err

@@ -156,7 +156,22 @@ def read_uff_modes(path, wanted: set) -> NodalModes:
         else:
             _check_55(d, path, k)
             modes.append((d, k))
+    _check_2414_nodes(path, wanted, modes)
     return _nodal(path, wanted, coords, modes, units)
+
+
+def _check_2414_nodes(path: Path, wanted: set, modes: list) -> None:
+    """In dataset 2414 no entry is not zero (its note 8): every named node must have a record in every
+    2414 mode once any mode has one (dataset 55 may leave zero records out)."""
+    named = set()
+    for d, _ in modes:
+        named |= wanted & {int(v) for v in d["node_nums"]}
+    for d, k in modes:
+        if d.get("dataset") == 2414:
+            missing = sorted(named - {int(v) for v in d["node_nums"]})
+            if missing:
+                raise InputError(path, f"dataset 2414 #{k}", f"has no record for node {missing[0]}",
+                                 "every named node in every mode (in 2414, no entry is not zero)")
 
 
 def _from_2414(d: dict, path: Path, k: int) -> dict | None:
@@ -186,7 +201,7 @@ def _from_2414(d: dict, path: Path, k: int) -> dict | None:
             exact = None
         if exact is not None and abs(exact - freq) <= 1e-5 * max(abs(freq), 1e-300):
             freq = exact  # the ID line's 17 digits, consistent with record 12's E13.5
-    out = {"analysis_type": 2, "data_type": d["data_type"], "n_data_per_node": ndv,
+    out = {"dataset": 2414, "analysis_type": 2, "data_type": d["data_type"], "n_data_per_node": ndv,
            "mode_n": int(d.get("record10_field6", k)), "freq": freq,
            "modal_m": float(d.get("record12_field4", 0.0)), "modal_damp_vis": float(d.get("record12_field5", 0.0)),
            "modal_damp_his": float(d.get("record12_field6", 0.0)), "id4": str(d.get("id4", "")),
