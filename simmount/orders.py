@@ -1,14 +1,16 @@
 """Order analysis of a run-up: computed order tracking and short-time spectra.
 
-Signal processing only (numpy, scipy.signal): no model, no recording. A run-up's
-channels, sampled uniformly in time, are
+Signal processing only (numpy; scipy.sparse for the resampling matrix): no model, no
+recording, and not scipy.signal (its import costs ~0.7 s of every run's start, for a
+window and a filter-design formula, both written out here). A run-up's channels,
+sampled uniformly in time, are
 
 1. **resampled to uniform crank-angle increments** (computed order tracking,
-   Potter & Gribler 1989; Fyfe & Munck 1997): band-limited upsampling in time
-   (`scipy.signal.resample_poly`) and cubic Lagrange interpolation at the times
-   t(φ) at which the integrated crank angle φ(t) = ∫ω dt reaches each angle step.
-   The angle sampling rate at the lowest speed is at least the time sampling rate,
-   so nothing the time signal holds aliases in the angle domain;
+   Potter & Gribler 1989; Fyfe & Munck 1997): each angle sample is a
+   Kaiser-windowed sinc interpolation of the time samples around the time t(φ) at
+   which the integrated crank angle φ(t) = ∫ω dt reaches it, its cutoff tracking the
+   speed, so that the kernel is also the anti-alias filter of the angle sampling
+   (`resample_to_angle`);
 2. **split into blocks of whole revolutions** (Hann window, 50 % overlap) whose
    FFT is an order spectrum: an order-k component a cos(kφ + θ) of the channel
    lies exactly on bin k · revs_per_block and its peak amplitude reads a (the
@@ -27,9 +29,26 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal.windows import hann
 
 TWO_PI = 2.0 * np.pi
+
+
+def hann(n: int) -> np.ndarray:
+    """Periodic Hann window w_k = ½ − ½ cos(2πk/n), k = 0 … n−1 (the DFT-even window of
+    spectral analysis; scipy's ``hann(n, sym=False)``), shape (n,)."""
+    return 0.5 - 0.5 * np.cos(TWO_PI * np.arange(n) / n)
+
+
+def kaiser_beta(attenuation_db: float) -> float:
+    """Kaiser window parameter β for a stopband attenuation A [dB] (Kaiser 1974; Oppenheim &
+    Schafer, Discrete-Time Signal Processing, Eq. 7.62): 0.1102 (A − 8.7) for A > 50,
+    0.5842 (A − 21)^0.4 + 0.07886 (A − 21) for 21 ≤ A ≤ 50, else 0."""
+    a = float(attenuation_db)
+    if a > 50:
+        return 0.1102 * (a - 8.7)
+    if a >= 21:
+        return 0.5842 * (a - 21) ** 0.4 + 0.07886 * (a - 21)
+    return 0.0
 TRANSITION = 0.4  # transition band of the resampling filter, relative to its cutoff
 ATTENUATION_DB = 60.0  # its stopband attenuation (Kaiser design; passband ripple ~1e-3)
 
@@ -188,9 +207,7 @@ def resample_to_angle(
     AngleSamples
         Angles from φ(t₀) to the last whole step before φ(t_end).
     """
-    from scipy.signal import kaiser_beta
     from scipy.sparse import csr_matrix
-    from scipy.special import i0
 
     t = np.asarray(time_s, float)
     th = np.asarray(phase, float)
@@ -220,7 +237,7 @@ def resample_to_angle(
     # Kaiser window I0(β √(1 − r²)) from a uniform table in r² (I0 itself is costly;
     # linear interpolation on 2048 steps is within 1e-6 of it); 0 beyond the window
     n_tab = 2048
-    w_tab = np.append(i0(beta * np.sqrt(1.0 - np.linspace(0.0, 1.0, n_tab + 1))), [0.0, 0.0]).astype(
+    w_tab = np.append(np.i0(beta * np.sqrt(1.0 - np.linspace(0.0, 1.0, n_tab + 1))), [0.0, 0.0]).astype(
         np.float32
     )
     rows_l, cols_l, w_l = [], [], []
@@ -287,7 +304,7 @@ def order_spectra(
     n = samples.samples_per_rev * revs_per_block
     hop = max(1, round(n * (1 - overlap)))
     blocks, starts = _blocks(samples.values, n, hop)
-    w = hann(n, sym=False)
+    w = hann(n)
     spec = np.fft.rfft(blocks * w, axis=-1) * (2.0 / w.sum())  # (..., B, n/2+1)
     spec[..., 0] *= 0.5  # the mean is not doubled
     order = np.arange(spec.shape[-1]) / revs_per_block
@@ -334,7 +351,7 @@ def frequency_map(
     n = max(4, round(window_s / h))
     hop = max(1, round((hop_s if hop_s is not None else window_s / 5) / h))
     blocks, starts = _blocks(np.asarray(y, float), n, hop)
-    w = hann(n, sym=False)
+    w = hann(n)
     amp = np.abs(np.fft.rfft(blocks * w, axis=-1)) * (2.0 / w.sum())
     amp[..., 0] *= 0.5
     freq = np.fft.rfftfreq(n, h)

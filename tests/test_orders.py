@@ -109,3 +109,13 @@ def test_bad_inputs():
         od.resample_to_angle(t, -PHI, signal(), 32)
     with pytest.raises(ValueError, match="not a bin"):
         spectra(signal()).cut(2.1)
+
+
+def test_window_and_kaiser_design_equal_scipy_signal():
+    """The numpy Hann window and Kaiser β (written out so that the run does not import
+    scipy.signal) equal scipy.signal's (an independent implementation) to round-off."""
+    sig = pytest.importorskip("scipy.signal")
+    for n in (8, 256, 1001):
+        np.testing.assert_allclose(od.hann(n), sig.windows.hann(n, sym=False), rtol=0, atol=1e-15)
+    for a in (10.0, 21.0, 35.0, 50.0, 60.0, 90.0):
+        assert od.kaiser_beta(a) == pytest.approx(sig.kaiser_beta(a), rel=1e-14, abs=1e-15)

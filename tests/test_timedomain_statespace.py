@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import scipy.linalg
@@ -10,26 +12,74 @@ from test_timedomain_model import UNBALANCE, make_system
 from simmount.assembly import assemble
 from simmount.response import unbalance_response
 from simmount.timedomain.speed_profile import SpeedProfile
-from simmount.timedomain.statespace import _gamma, damping_matrix, initial_state, reference_response
+from simmount.timedomain.statespace import (
+    _gamma,
+    damping_matrix,
+    first_order_recursion,
+    hermite5,
+    initial_state,
+    reference_response,
+)
 
 
 def test_gamma_equals_augmented_matrix_exponential():
-    """Γ_j = ∫₀ʰ e^{λ(h−s)} s^j/j! ds: series/recursion vs scipy expm of the 5×5
-    augmented matrix (independent); both branches (|λh| < 1 and ≥ 1)."""
-    lam = np.array([-0.01 + 2j, -1 + 1200j, -3 + 400j, -50 + 3000j, -1e-3 + 5j, -2.0 + 0.0j])
+    """Γ_j = ∫₀ʰ e^{λ(h−s)} s^j/j! ds, j = 0…5: series/recursion vs scipy expm of the 7×7
+    augmented matrix (independent); both branches (|λh| < 16 and ≥ 16). The reference is
+    taken at unit step, Γ_j(λ, h) = h^{j+1} Γ_j(λh, 1) (substituting s = hσ), so that expm
+    works on entries of order one (at h = 1e-4 the raw Γ_5 ~ 1e-27 is below its precision)."""
+    # λh from 1e-7 to 4e3 in magnitude: both branches and the switch between them at |λh| = 16
+    lam = np.array([-0.01 + 2j, -1 + 1200j, -3 + 400j, -50 + 3000j, -1e-3 + 5j, -2.0 + 0.0j, -9e3 + 3e4j, -2e6 + 0j])
     for h in (1e-4, 5e-4, 2e-3):
-        hm = np.zeros((lam.size, 5, 5), complex)
-        hm[:, 0, 0] = lam
-        hm[:, 0, 1] = hm[:, 1, 2] = hm[:, 2, 3] = hm[:, 3, 4] = 1.0
-        ref = np.array([scipy.linalg.expm(x * h)[0, 1:] for x in hm])
+        hm = np.zeros((lam.size, 7, 7), complex)
+        hm[:, 0, 0] = lam * h
+        for j in range(6):
+            hm[:, j, j + 1] = 1.0
+        ref = np.array([scipy.linalg.expm(x)[0, 1:] for x in hm]) * h ** np.arange(1, 7)
         np.testing.assert_allclose(_gamma(lam, h), ref, rtol=1e-9)
+
+
+def test_hermite5_reproduces_quintics():
+    """The quintic Hermite through (u, u', u'') at both step ends is exact for any polynomial of
+    degree ≤ 5 (closed form): its Taylor coefficients on each step equal the polynomial's own,
+    re-expanded about the step start; round-off only."""
+    rng = np.random.default_rng(5)
+    p = rng.normal(size=6)  # u(t) = Σ p_j t^j
+    h = 0.3
+    t = np.arange(5) * h
+    val = lambda t, d: sum(p[j] * np.prod(np.arange(j, j - d, -1)) * t ** (j - d) for j in range(d, 6))
+    coef = hermite5(val(t, 0), val(t, 1), val(t, 2), h)
+    for k, t0 in enumerate(t[:-1]):
+        # Taylor coefficients about t0: u^(j)(t0) / j!
+        want = [val(t0, j) / math.factorial(j) for j in range(6)]
+        np.testing.assert_allclose([c[k] for c in coef], want, rtol=1e-9, atol=1e-9 * np.abs(p).max())
+
+
+def test_first_order_recursion_equals_plain_steps():
+    """The blocked closed form of w_{k+1} = a w_k + d_k equals the plain loop (an independent
+    computation) for lightly and strongly damped rows, over more than one block; 1e-11 of the
+    largest value covers the ≤ e^{9.2}-fold growth inside a block times round-off."""
+    rng = np.random.default_rng(2)
+    h = 5e-4
+    lam = np.array([-0.005 + 1200j, -3.7 + 300j, -80 + 9j, -2e4 + 0j, -0.0 + 10j])
+    a = np.exp(lam * h)
+    k = 9000
+    d = rng.normal(size=(lam.size, k)) + 1j * rng.normal(size=(lam.size, k))
+    w0 = rng.normal(size=lam.size) + 0j
+    want = np.empty_like(d)
+    w = w0.copy()
+    for j in range(k):
+        w = a * w + d[:, j]
+        want[:, j] = w
+    got = first_order_recursion(a, d, w0)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-11 * np.abs(want).max())
 
 
 @pytest.mark.parametrize("damping", ["modal", "physical"])
 def test_harmonic_start_stays_on_eq14(damping):
     """Started from the harmonic solution at constant speed the reference stays on it:
     mount forces = Re(F e^{2iφ(t)}) of Eq. (14) at every sample. Tolerance 1e-4 of the
-    amplitude: the cubic-Hermite input error (Ωh)⁴/384 is 2e-5 at 190 Hz, h = 2.5e-4."""
+    amplitude: the quintic-Hermite input error (Ωh)⁶/46080 is 2e-8 at 190 Hz, h = 5e-4
+    (one step per sample), the rest round-off."""
     system = make_system()
     rpm = 5700.0
     p = SpeedProfile.constant(rpm, 0.5)
@@ -49,8 +99,8 @@ def test_harmonic_start_stays_on_eq14(damping):
 def test_rest_start_undamped_matches_closed_form():
     """From rest, undamped (ζ = 0), constant speed, rigid ground: each mode of the
     6-DOF system follows the closed form ÿ + ω² y = a p cos Ωt, y(0) = ẏ(0) = 0 →
-    y = a p (cos Ωt − cos ωt)/(ω² − Ω²). Tolerance 1e-4 of the peak: Hermite input
-    error (Ωh)⁴/384 ≈ 1e-8 at 60 Hz, h = 2.5e-4, plus round-off."""
+    y = a p (cos Ωt − cos ωt)/(ω² − Ω²). Tolerance 1e-4 of the peak: quintic Hermite
+    input error (Ωh)⁶/46080 ≈ 1e-11 at 60 Hz, h = 5e-4, plus round-off."""
     system = make_system().with_rigid_foundation()
     mats = assemble(system)
     # undamped: compare against modal superposition of the exact Duhamel integral

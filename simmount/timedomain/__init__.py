@@ -4,8 +4,7 @@ rerun; `run` does. A scenario's ``[runup]`` table is parsed when the scenario lo
 (`simmount.io.runup_settings.parse_runup`).
 
 The names below load their modules on first use (PEP 562), so the scenario parser can
-import `simmount.timedomain.settings` without the orchestration's scipy.signal import
-(~1 s) on every command.
+import `simmount.timedomain.settings` without loading the orchestration on every command.
 """
 
 from importlib import import_module

@@ -132,41 +132,58 @@ class SpeedProfile:
         dt, w0, a, p0 = self._seg(t)
         return p0 + w0 * dt + 0.5 * a * dt * dt
 
-    def ramp(self, t):
-        """Amplitude ramp-in s(t) ∈ [0, 1] and its derivative [1/s]."""
+    def ramp(self, t, order: int = 1):
+        """Amplitude ramp-in s(t) ∈ [0, 1] and its derivatives up to ``order`` (1 or 2) [1/s, 1/s²]."""
         t = np.asarray(t, float)
         if self.ramp_s <= 0:
-            return np.ones_like(t), np.zeros_like(t)
+            return (np.ones_like(t),) + tuple(np.zeros_like(t) for _ in range(order))
         x = np.clip(t / self.ramp_s, 0.0, 1.0)
+        inside = (t > 0) & (t < self.ramp_s)
+        k = np.pi / self.ramp_s
         s = 0.5 * (1 - np.cos(np.pi * x))
-        ds = np.where((t > 0) & (t < self.ramp_s), 0.5 * np.pi / self.ramp_s * np.sin(np.pi * x), 0.0)
-        return s, ds
+        ds = np.where(inside, 0.5 * k * np.sin(np.pi * x), 0.0)
+        if order == 1:
+            return s, ds
+        return s, ds, np.where(inside, 0.5 * k * k * np.cos(np.pi * x), 0.0)
 
     def max_excitation_hz(self) -> float:
         """Highest excitation frequency in the profile, order `max_order` at the top speed [Hz]."""
         return self.max_order * self.max_rpm / 60.0
 
 
-def force_history(u: Unbalance, profile: SpeedProfile, t):
-    """F_z(t) of Eq. (12) with ramp-in and integrated phase, and dF_z/dt.
+def force_history(u: Unbalance, profile: SpeedProfile, t, order: int = 1):
+    """F_z(t) of Eq. (12) with ramp-in and integrated phase, and its time derivatives.
+
+    Parameters
+    ----------
+    order : {1, 2}
+        Highest derivative returned.
 
     Returns
     -------
-    f, f_t : ndarray [N], [N/s]
-        The pitch moment is ``u.moment_arm * f`` (Eq. 13).
+    f, f_t[, f_tt] : ndarray [N], [N/s], [N/s²]
+        The pitch moment is ``u.moment_arm * f`` (Eq. 13). The speed profile is piecewise
+        linear, so ω̈ = 0 inside each segment (at a breakpoint the derivatives are the next
+        segment's).
     """
     t = np.asarray(t, float)
     w = profile.omega(t)
     wd = profile.omega_dot(t)
     ph = profile.phase(t)
-    s, ds = profile.ramp(t)
+    s, ds, *d2 = profile.ramp(t, order)
     c = second_order_force(u, 1.0)  # 4 M_p R² / L
     amp = c * w * w
     amp_t = 2 * c * w * wd
     cs, sn = np.cos(2 * ph), np.sin(2 * ph)
-    f = s * amp * cs
-    f_t = ds * amp * cs + s * amp_t * cs - s * amp * 2 * w * sn
-    return f, f_t
+    g = amp * cs  # without the ramp
+    g_t = amp_t * cs - amp * 2 * w * sn
+    f = s * g
+    f_t = ds * g + s * g_t
+    if order == 1:
+        return f, f_t
+    # g'' = A'' cos θ − 2 A' θ' sin θ − A θ'' sin θ − A θ'² cos θ, θ = 2φ, A = c ω², A'' = 2 c ω̇²
+    g_tt = 2 * c * wd * wd * cs - 2 * amp_t * 2 * w * sn - amp * 2 * wd * sn - amp * 4 * w * w * cs
+    return f, f_t, d2[0] * g + 2 * ds * g_t + s * g_tt
 
 
 def order_coefficients(excitation) -> tuple:
@@ -179,33 +196,48 @@ def order_coefficients(excitation) -> tuple:
     return k, c, g
 
 
-def load_history(excitation, profile: SpeedProfile, t):
+def load_history(excitation, profile: SpeedProfile, t, order: int = 1):
     """The excitation's load on the CG as inputs: b(t) = Σ_j shapes[j] u_j(t).
 
     The paper's `Unbalance`: one input, F_z of `force_history` (unchanged), shape
     (0, 0, 1, 0, l_r, 0). An engine: one input per non-zero component of (F, M),
     u_c(t) = s(t) Σ_k Re[(c_kc ω² + g_kc) e^{ikφ}], the ω̇ terms of the series
-    neglected (`simmount.engine.slider_crank`), and its exact time derivative.
+    neglected (`simmount.engine.slider_crank`), and its exact time derivatives.
+
+    Parameters
+    ----------
+    order : {1, 2}
+        Highest time derivative returned.
 
     Returns
     -------
     shapes : ndarray, shape (n_in, 6)
-    u, u_t : ndarray, shape (n_in, S) [N or N m, per s]
+    u, u_t[, u_tt] : ndarray, shape (n_in, S) [N or N m, per s, per s²]
     """
     t = np.asarray(t, float)
     if isinstance(excitation, Unbalance):
-        f, f_t = force_history(excitation, profile, t)
-        return engine_load_shape(excitation)[None, :], f[None, :], f_t[None, :]
+        out = force_history(excitation, profile, t, order)
+        return (engine_load_shape(excitation)[None, :],) + tuple(f[None, :] for f in out)
     k, c, g = order_coefficients(excitation)
     comps = np.flatnonzero(np.any(c != 0, axis=0) | np.any(g != 0, axis=0))
     w, wd, ph = profile.omega(t), profile.omega_dot(t), profile.phase(t)
-    s, ds = profile.ramp(t)
+    s, ds, *d2 = profile.ramp(t, order)
     e = np.exp(1j * k[:, None] * ph[None, :])  # (K, S)
-    amp = c[:, comps, None] * (w * w)[None, None, :] + g[:, comps, None]  # (K, n_in, S)
-    amp_t = c[:, comps, None] * (2 * w * wd)[None, None, :] + 1j * k[:, None, None] * w[None, None, :] * amp
+    ik = 1j * k[:, None, None]
+    cc = c[:, comps, None]
+    amp = cc * (w * w)[None, None, :] + g[:, comps, None]  # (K, n_in, S)
+    amp_t = cc * (2 * w * wd)[None, None, :]
+    d1 = amp_t + ik * w[None, None, :] * amp  # d/dt of amp e^{ikφ}, over e^{ikφ}
     val = np.einsum("kcs,ks->cs", amp, e).real
-    val_t = np.einsum("kcs,ks->cs", amp_t, e).real
-    return np.eye(6)[comps], s * val, ds * val + s * val_t
+    val_t = np.einsum("kcs,ks->cs", d1, e).real
+    out = (np.eye(6)[comps], s * val, ds * val + s * val_t)
+    if order == 1:
+        return out
+    # (amp e^{ikφ})'' = (amp'' + 2ikω amp' + ikω̇ amp − k²ω² amp) e^{ikφ}, amp'' = 2 c ω̇²
+    amp_tt = cc * (2 * wd * wd)[None, None, :]
+    d2c = amp_tt + 2 * ik * w[None, None, :] * amp_t + ik * wd[None, None, :] * amp + (ik * w[None, None, :]) ** 2 * amp
+    val_tt = np.einsum("kcs,ks->cs", d2c, e).real
+    return out + (d2[0] * val + 2 * ds * val_t + s * val_tt,)
 
 
 def force_z_history(excitation, profile: SpeedProfile, t) -> np.ndarray:
