@@ -123,7 +123,8 @@ def test_equation_accelerations_equal_exudyn_accelerations(damping):
     """The response accelerations evaluated from the foundation's equation of motion
     ("equation", the default) equal Exudyn's own end-of-step accelerations
     ("exudyn") sample by sample — same states, same rows; 1e-9 of the peak covers
-    the different floating-point order of operations."""
+    the different floating-point order of operations. Likewise the mount deflections
+    derived from the coordinates and Exudyn's connector displacements."""
     from simmount.timedomain.speed_profile import SpeedProfile
 
     system = make_system()
@@ -138,6 +139,11 @@ def test_equation_accelerations_equal_exudyn_accelerations(damping):
     a, b = out["equation"]["z_f_tt"], out["exudyn"]["z_f_tt"]
     assert np.abs(b).max() > 0
     np.testing.assert_allclose(a, b, atol=1e-9 * np.abs(b).max())
+    # the mount deflections derived from the coordinates (rotation vector, Rodrigues) equal the
+    # connectors' own Displacement outputs: 1e-12 of the peak is round-off of the two kinematics
+    d, de = out["exudyn"]["deflection"], out["exudyn"]["deflection_exudyn"]
+    assert np.abs(de).max() > 0
+    np.testing.assert_allclose(d, de, atol=1e-12 * np.abs(de).max())
 
 
 def test_rotation_parametrisation_does_not_matter(monkeypatch):

@@ -95,6 +95,7 @@ class ExudynModel:
     load: object = None
     load_function: object = None
     loads: tuple = ()
+    offsets: np.ndarray = None
 
     @property
     def n_coords(self) -> int:
@@ -135,11 +136,12 @@ def build_model(
     accelerations : {"equation", "exudyn"}
         How the foundation accelerations (response-point accelerations) are output:
         "exudyn" records Exudyn's end-of-step accelerations, which costs explicit
-        schemes a fifth right-hand-side evaluation per step (~20 % of the run);
-        "equation" evaluates the foundation's own equation of motion at each sample
-        with Exudyn's recorded states and mount forces, M_ff z̈_f = F_mounts − K_ff z_f −
-        (D ż)_f — the same linear rows Exudyn integrates, so equal to round-off
-        (tested).
+        schemes one more right-hand-side evaluation per step, and its connectors'
+        displacements (for the tests of what "equation" derives); "equation" evaluates
+        the foundation's own equation of motion at each sample with Exudyn's recorded
+        states and mount forces, M_ff z̈_f = F_mounts − K_ff z_f − (D ż)_f — the same
+        linear rows Exudyn integrates, so equal to round-off (tested) — and the mount
+        deflections from the coordinates (`exudyn_solver.mount_deflection`).
     """
     mats = assemble(system)
     f = system.foundation
@@ -230,7 +232,9 @@ def build_model(
         )
         if dz is not None:
             kwargs["dampingMatrix"] = exu.MatrixContainer(dz[ix])
-        mbs.AddObject(eii.ObjectGenericODE2(**kwargs))
+        o_gen = mbs.AddObject(eii.ObjectGenericODE2(**kwargs))
+    else:
+        o_gen = None
 
     # mounts ----------------------------------------------------------------
     from .nonlinear import symbolic_mount_force
@@ -265,37 +269,36 @@ def build_model(
     lo, uf_load = loads[0]
 
     # sensors ---------------------------------------------------------------
+    # Few sensors, each a whole block of coordinates (each sensor costs ~0.25 µs per step):
+    # the coordinates and velocities of every Exudyn ODE2 coordinate (the GenericODE2's own,
+    # which span the engine node too with modal damping; else the engine node's beside
+    # them) and each connector's force. The mount deflections follow from the coordinates
+    # by the markers' exact kinematics (`mount_deflection`).
     OVT = exu.OutputVariableType
 
-    def node_sensor(node, ovt):
-        return mbs.AddSensor(eii.SensorNode(nodeNumber=node, outputVariableType=ovt, storeInternal=True,
-                                            writeToFile=False))
-
-    def object_sensor(obj, ovt):
-        return mbs.AddSensor(eii.SensorObject(objectNumber=obj, outputVariableType=ovt, storeInternal=True,
+    def sensor(kind, item, ovt):
+        if kind == "node":
+            return mbs.AddSensor(eii.SensorNode(nodeNumber=item, outputVariableType=ovt, storeInternal=True,
+                                                writeToFile=False))
+        if kind == "body":
+            return mbs.AddSensor(eii.SensorBody(bodyNumber=item, outputVariableType=ovt, storeInternal=True,
+                                                writeToFile=False))
+        return mbs.AddSensor(eii.SensorObject(objectNumber=item, outputVariableType=ovt, storeInternal=True,
                                               writeToFile=False))
 
-    sens = {
-        "eng_disp": node_sensor(n_eng, OVT.Displacement),
-        "eng_rot": node_sensor(n_eng, OVT.Rotation),
-        "force": [object_sensor(oc, OVT.Force) for oc in connectors],
-        "defl": [object_sensor(oc, OVT.Displacement) for oc in connectors],
-        "found": [],
-        "found_acc": [],
-        "found_vel": [],
-    }
-    if accelerations == "equation":
-        # the engine node's ODE2 velocity coordinates, on which the modal damping matrix acts
-        sens["eng_coords_t"] = node_sensor(n_eng, OVT.Coordinates_t)
-    elif accelerations != "exudyn":
+    if accelerations not in ("equation", "exudyn"):
         raise ValueError(f"accelerations must be 'equation' or 'exudyn', got {accelerations!r}")
-    for k, nd in enumerate(nodes):
-        is_gen = n_gen > 0 and k == len(nodes) - 1  # the GenericODE2 foundation node: modal coordinates
-        sens["found"].append(node_sensor(nd, OVT.Coordinates if is_gen else OVT.Displacement))
-        if accelerations == "exudyn":
-            sens["found_acc"].append(node_sensor(nd, OVT.Coordinates_tt if is_gen else OVT.Acceleration))
-        else:
-            sens["found_vel"].append(node_sensor(nd, OVT.Coordinates_t if is_gen else OVT.Velocity))
+    groups = [] if o_gen is not None and damping == "modal" else [("node", n_eng)]
+    if o_gen is not None:
+        groups.append(("body", o_gen))
+    sens = {
+        "q": [sensor(k, i, OVT.Coordinates) for k, i in groups],
+        "q_t": [sensor(k, i, OVT.Coordinates_t) for k, i in groups],
+        "force": [sensor("object", oc, OVT.Force) for oc in connectors],
+    }
+    if accelerations == "exudyn":  # Exudyn's own outputs, for the tests of the ones derived here
+        sens["q_tt"] = [sensor("body", o_gen, OVT.Coordinates_tt)] if o_gen is not None else []
+        sens["defl"] = [sensor("object", oc, OVT.Displacement) for oc in connectors]
     mbs.Assemble()
     fd = None
     if n > 0:
@@ -305,5 +308,6 @@ def build_model(
             "d": None if dz is None else dz[6:, :],
         }
     return ExudynModel(
-        mbs, sc, system, damping, g, tf, connectors, sens, keep, accelerations, fd, lo, uf_load, loads
+        mbs, sc, system, damping, g, tf, connectors, sens, keep, accelerations, fd, lo, uf_load, loads,
+        np.array([m.offset for m in system.mounts], float),
     )

@@ -103,20 +103,21 @@ class ChunkSolver:
         self.t = ti.endTime
         self.steps += nsteps
 
-    def _foundation_acceleration(self, out: dict, get) -> np.ndarray:
-        """z̈_f from the foundation rows of the equations of motion (see `exudyn_model.build_model`)."""
+    def _foundation_acceleration(self, z: np.ndarray, z_t: np.ndarray, force: np.ndarray) -> np.ndarray:
+        """z̈_f from the foundation rows of the equations of motion (see `exudyn_model.build_model`).
+
+        z, z_t: all Exudyn ODE2 coordinates and velocities, shape (6 + n, S); force: (n_mounts, 3, S).
+        """
         fr = self.model.foundation_rows
-        zf = out["z_f"]
-        zf_t = np.vstack([get(i)[:, 1:].T for i in self.model.sensors["found_vel"]])
-        nm = out["force"].shape[0]
+        zf = z[6:]
+        nm = force.shape[0]
         f_ext = np.zeros_like(zf)
-        f_ext[: 3 * nm] = out["force"].reshape(3 * nm, -1)  # force on each interface node
+        f_ext[: 3 * nm] = force.reshape(3 * nm, -1)  # force on each interface node
         # einsum, not BLAS: a threaded OpenBLAS gemm here spins its worker threads,
         # which then steal the (shared, 2-core) CPU from the next Exudyn chunk
         mv = lambda a, b: np.einsum("ij,js->is", a, b)
         rhs = f_ext - mv(fr["k"], zf)
         if fr["d"] is not None:  # rows (n, 6 + n): engine columns are zero in the physical model
-            z_t = np.vstack([get(self.model.sensors["eng_coords_t"])[:, 1:7].T, zf_t])
             rhs -= mv(fr["d"], z_t)
         return mv(fr["m_inv"], rhs)
 
@@ -130,29 +131,63 @@ class ChunkSolver:
 
         Returns
         -------
-        dict with ``time_s`` (S,), ``engine`` (6, S), ``force`` (n_mounts, 3, S) [N, on the
-        foundation, global], ``deflection`` (n_mounts, 3, S) x_m − x_mc [m, global],
+        dict with ``time_s`` (S,), ``engine`` (6, S) [x_cg [m]; the rotation-vector coordinates
+        θ_cg [rad]], ``force`` (n_mounts, 3, S) [N, on the foundation, global], ``deflection``
+        (n_mounts, 3, S) x_m − x_mc [m, global; from the coordinates, `mount_deflection`],
         ``z_f``, ``z_f_tt`` (n, S) foundation coordinates [u_b; η] and accelerations.
         """
         mbs = self.model.mbs
         s = self.model.sensors
-        t_all = mbs.GetSensorStoredData(s["eng_disp"])[:, 0]
+        t_all = mbs.GetSensorStoredData(s["force"][0])[:, 0]
         j = t_all / self.dt_out
         keep = (np.abs(j - np.round(j)) < 1e-6) & (np.round(j) > self.last_j)
         if np.any(keep):
             self.last_j = int(np.round(j[keep][-1]))
         get = lambda i: mbs.GetSensorStoredData(i)[keep]  # noqa: E731
-        d = get(s["eng_disp"])
-        out = {"time_s": d[:, 0].copy()}
-        out["engine"] = np.vstack([d[:, 1:4].T, get(s["eng_rot"])[:, 1:4].T])
-        out["force"] = np.array([get(i)[:, 1:4].T for i in s["force"]])
-        out["deflection"] = np.array([get(i)[:, 1:4].T for i in s["defl"]])
-        if s["found"]:
-            out["z_f"] = np.vstack([get(i)[:, 1:].T for i in s["found"]])
-            if self.model.accelerations == "exudyn":
-                out["z_f_tt"] = np.vstack([get(i)[:, 1:].T for i in s["found_acc"]])
-            else:
-                out["z_f_tt"] = self._foundation_acceleration(out, get)
+        block = lambda ids: np.vstack([get(i)[:, 1:].T for i in ids])  # noqa: E731
+        z, z_t = block(s["q"]), block(s["q_t"])
+        force = np.array([get(i)[:, 1:4].T for i in s["force"]])
+        out = {"time_s": t_all[keep].copy(), "engine": z[:6], "force": force}
+        nf = z.shape[0] - 6
+        out["z_f"] = z[6:]
+        out["deflection"] = mount_deflection(z[:6], z[6:], self.model.offsets)
+        if nf == 0:
+            out["z_f_tt"] = np.zeros((0, z.shape[1]))
+        elif self.model.accelerations == "exudyn":
+            out["z_f_tt"] = block(s["q_tt"])[-nf:]  # the GenericODE2's own (it spans the engine node too with modal damping)
         else:
-            out["z_f"] = out["z_f_tt"] = np.zeros((0, len(out["time_s"])))
+            out["z_f_tt"] = self._foundation_acceleration(z, z_t, force)
+        if "defl" in s:
+            out["deflection_exudyn"] = np.array([get(i)[:, 1:4].T for i in s["defl"]])
         return out
+
+
+def mount_deflection(engine: np.ndarray, z_f: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """x_m − x_mc of every mount [m, global], shape (n_mounts, 3, S): the engine marker at
+    x_cg + R(θ) p minus the foundation node at p + u_b (p the mount's offset from the CG), i.e.
+    what the connector's ``Displacement`` output reports (tested equal).
+
+    Parameters
+    ----------
+    engine : ndarray, shape (6, S)
+        x_cg [m] and the rotation vector θ [rad] of the engine node (R = exp(θ̃), Rodrigues).
+    z_f : ndarray, shape (n, S)
+        Foundation coordinates, the first 3 n_mounts of which are u_b (empty: rigid ground).
+    offsets : ndarray, shape (n_mounts, 3)
+    """
+    x, th = engine[:3], engine[3:6]
+    ang = np.sqrt(np.sum(th * th, axis=0))
+    small = ang < 1e-4  # series: sin φ/φ = 1 − φ²/6 + φ⁴/120, (1 − cos φ)/φ² = ½ − φ²/24 + φ⁴/720
+    a2 = ang * ang
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s1 = np.where(small, 1 - a2 / 6 + a2 * a2 / 120, np.sin(ang) / np.where(small, 1.0, ang))
+        s2 = np.where(small, 0.5 - a2 / 24 + a2 * a2 / 720, (1 - np.cos(ang)) / np.where(small, 1.0, a2))
+    p = np.asarray(offsets, float)[:, :, None]  # (nm, 3, 1)
+    tp = np.cross(th.T[None, :, :], p.transpose(0, 2, 1), axis=-1).transpose(0, 2, 1)  # θ × p, (nm, 3, S)
+    ttp = np.cross(th.T[None, :, :], tp.transpose(0, 2, 1), axis=-1).transpose(0, 2, 1)  # θ × (θ × p)
+    rot_p_minus_p = s1[None, None, :] * tp + s2[None, None, :] * ttp  # (R − I) p
+    d = x[None, :, :] + rot_p_minus_p
+    nm = p.shape[0]
+    if z_f.shape[0]:
+        d = d - z_f[: 3 * nm].reshape(nm, 3, -1)
+    return d

@@ -1,5 +1,5 @@
 """The sampled histories of a run (`TimeHistory`), built chunk by chunk from the Exudyn
-sensors (`history_from_chunk`)."""
+sensors (`history_from_chunk`) or from the exact solver's states (`exact_solver`)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,8 @@ class TimeHistory:
         Time [s], engine speed [rpm], crank angle [rad], F_z of the excitation (Eq. 12 for
         the paper's model) [N].
     engine : ndarray, shape (6, S)
-        x_cg [m] and θ_cg [rad] (Tait–Bryan angles, = θ of Eq. 5 for small motion).
+        x_cg [m] and θ_cg [rad] (the rotation vector of the engine's orientation, = θ of
+        Eq. 5 for small motion).
     mount_force : ndarray, shape (n_mounts, 3, S)
         Force each mount transmits to the foundation, global axes [N].
     mount_force_local : ndarray, shape (n_mounts, 3, S)
