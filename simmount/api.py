@@ -185,7 +185,7 @@ def static(scenario=None):
 
 
 def run(scenario=None, *, duration_s=None, rpm=None, record: bool = True, out=None, force: bool = False,
-        progress=None):
+        progress=None, solver=None):
     """The scenario's run-up in Exudyn, cross-checked against the frequency domain and order-analysed
     (``simmount run``).
 
@@ -203,6 +203,9 @@ def run(scenario=None, *, duration_s=None, rpm=None, record: bool = True, out=No
     force : bool
         Run past the resource limits.
     progress : callable(fraction_done, eta_s), optional
+    solver : str, optional
+        ``--solver``: override ``[runup] solver`` ("auto", "rk44", "rk67", "generalized_alpha", or
+        "exact", the exact discrete-time modal update of a linear scenario).
 
     Returns
     -------
@@ -218,7 +221,7 @@ def run(scenario=None, *, duration_s=None, rpm=None, record: bool = True, out=No
 
     sc = _scenario(scenario)
     report = run_scenario(sc, rpm=rpm, duration_s=duration_s, out=out, progress=progress, record=record,
-                          force=force)
+                          force=force, solver=solver)
     return RunResult(report, tuple(sc.system.mount_names), tuple(sc.system.response_points))
 
 

@@ -154,7 +154,8 @@ def cmd_run(args) -> int:
     sc = _load(args)
     bar = ProgressBar(sys.stderr)
     try:
-        res = api.run(sc, rpm=args.rpm, duration_s=args.duration, out=args.out, progress=bar, force=args.force)
+        res = api.run(sc, rpm=args.rpm, duration_s=args.duration, out=args.out, progress=bar, force=args.force,
+                      solver=args.solver)
     finally:
         bar.close()
     if args.plot:
@@ -249,6 +250,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("scenario", nargs="?")
     r.add_argument("--rpm", help="START:STOP [rpm] of a linear run-up")
     r.add_argument("--duration", help="simulated time [s]")
+    r.add_argument("--solver", help="override [runup] solver: auto, rk44, rk67, generalized_alpha (Exudyn) or exact "
+                   "(the exact discrete-time modal update, linear scenarios)")
     r.add_argument("--out", help="output .rrd path (must not exist)")
     r.add_argument("--json", action="store_true")
     r.add_argument("--force", **force)

@@ -125,15 +125,45 @@ def test_step_too_large_for_highest_mode():
     assert e.value.field == "runup.output_rate_hz"
 
 
+def _root(f, lo=1e-4, hi=3.0):
+    """The x in (lo, hi) with f(x) = 0 (scipy's brentq, independent of the bisection under test)."""
+    import scipy.optimize
+
+    return scipy.optimize.brentq(f, lo, hi, xtol=1e-14)
+
+
 def test_auto_solver_choice():
-    """auto → RK67 at ≥ 15 steps per period when a mode lies in [0.5, 1.05] f_exc,max
-    (200 Hz here), else RK44 at 10."""
+    """The step rule in closed form (`step_rule`; default 600 → 6000 rpm in 20 s, order 2):
+    the crank accelerates at α = 2π·5400/60/20 rad/s², so a swept resonance is no narrower
+    than w = √(2α) = 7.52 rad/s (ζω below it at ζ = 0.003); the order analysis needs 8 · 6000
+    / (30 · 0.8) = 2000 samples per second. Each expected step solves its error estimate
+    ω c x^p √(1 + x²) / w = 5e-3 with scipy's brentq."""
+    alpha = 2 * np.pi * 5400 / 60 / 20
+    w = np.sqrt(2 * alpha)
     st = RunSettings()
-    assert st.resolved([5.0, 60.0]).solver == "rk44"
-    assert st.resolved([5.0, 150.0]).solver == "rk67"
-    assert st.resolved([5.0, 150.0]).step() == pytest.approx(1 / 3000)  # RK67 at 15 steps per period
-    assert st.resolved([5.0, 400.0]).step() == pytest.approx(1 / 4000)  # the mode sets the step (RK44)
-    assert RunSettings(solver="rk44").resolved([5.0, 150.0]).step() == pytest.approx(1 / 2000)  # no auto
-    assert 20.0 / RunSettings(mode_max_hz=233.3).step() == pytest.approx(
-        46660
-    )  # whole steps: ceil(20·10·233.3)
+    # a 5 Hz mode below the 20–200 Hz band: the output rate binds, RK44 (4 stages) is cheapest
+    a = st.resolved([5.0], 0.003)
+    assert (a.solver, a.step()) == ("rk44", pytest.approx(1 / 2000))
+    # a 190 Hz mode in the band: RK67 at its accuracy limit
+    om = 2 * np.pi * 190.0
+    x = _root(lambda x: om * 6.4e-4 * x**6 * np.sqrt(1 + x * x) / w - 5e-3)
+    b = st.resolved([5.0, 190.0], 0.003)
+    assert b.solver == "rk67" and b.auto_step_s == pytest.approx(x / om, rel=1e-6)
+    assert 20.0 / b.step() == np.ceil(20.0 / (x / om))  # a whole number of steps
+    # RK44 asked for: its own accuracy limit at a 150 Hz mode
+    om = 2 * np.pi * 150.0
+    x = _root(lambda x: om * 8.3e-3 * x**4 * np.sqrt(1 + x * x) / w - 5e-3)
+    assert RunSettings(solver="rk44").resolved([5.0, 150.0], 0.003).auto_step_s == pytest.approx(x / om, rel=1e-6)
+    # a 3 kHz mode far above the band: its response is no narrower than its distance to the
+    # band's top, ω − 2π·200 Hz (the stability bound, x = √2, would leave a pole error of
+    # 0.9 % for RK67: accuracy binds first)
+    om = 2 * np.pi * 3000.0
+    c = st.resolved([5.0, 3000.0], 0.003)
+    p, k = {"rk44": (4, 8.3e-3), "rk67": (6, 6.4e-4)}[c.solver]
+    x = _root(lambda x: om * k * x**p * np.sqrt(1 + x * x) / (om - 2 * np.pi * 200.0) - 5e-3)
+    assert c.auto_step_s == pytest.approx(x / om, rel=1e-6) and x < np.sqrt(2)
+    # steps_per_period given: the old rule, 1 / (steps_per_period · max(f_exc, f_mode))
+    assert 20.0 / RunSettings(steps_per_period=10.0, mode_max_hz=233.3).step() == pytest.approx(46660)
+    # the exact solver: the 2 kHz sample interval, one step per sample ((Ωh)⁶/46080 = 1.3e-6 ≤ 1e-5)
+    e = RunSettings(solver="exact").resolved([5.0, 190.0], 0.003)
+    assert (e.step(), e.output_every()) == (pytest.approx(1 / 2000), 1)

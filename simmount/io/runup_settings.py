@@ -44,7 +44,8 @@ def parse_runup(t: Table | None) -> RunSettings:
     ramp_s = t.float("ramp_s", d.ramp_s, positive=True, lo=B.RAMP_S[0], hi=B.RAMP_S[1])
     solver = t.str("solver", d.solver, choices=SOLVER_NAMES)
     step_s = t.float("step_s", positive=True, lo=B.STEP_S[0], hi=B.STEP_S[1]) if t.has("step_s") else None
-    spp = t.float("steps_per_period", d.steps_per_period, lo=B.STEPS_PER_PERIOD[0], hi=B.STEPS_PER_PERIOD[1])
+    spp = (t.float("steps_per_period", lo=B.STEPS_PER_PERIOD[0], hi=B.STEPS_PER_PERIOD[1])
+           if t.has("steps_per_period") else None)
     out_rate = (t.float("output_rate_hz", positive=True, lo=B.OUTPUT_RATE_HZ[0], hi=B.OUTPUT_RATE_HZ[1])
                 if t.has("output_rate_hz") else None)
     damping = t.str("damping", d.damping, choices=DAMPING_NAMES)
@@ -97,9 +98,18 @@ def check_duration(value) -> float:
     return float(v)
 
 
-def with_overrides(settings: RunSettings, rpm=None, duration_s=None) -> RunSettings:
-    """``settings`` with the command line's speed range and duration (checked, and named
-    ``--rpm`` / ``--duration`` in later messages)."""
+def check_solver(value) -> str:
+    """``--solver``: one of `SOLVER_NAMES`."""
+    if value not in SOLVER_NAMES:
+        raise InputError(COMMAND_LINE, "--solver", f"is {value!r}", "one of " + ", ".join(SOLVER_NAMES))
+    return str(value)
+
+
+def with_overrides(settings: RunSettings, rpm=None, duration_s=None, solver=None) -> RunSettings:
+    """``settings`` with the command line's speed range, duration and solver (checked, and named
+    ``--rpm`` / ``--duration`` / ``--solver`` in later messages)."""
+    if solver is not None:
+        settings = settings.with_solver(check_solver(solver))
     if rpm is not None:
         a, b = parse_rpm_pair(rpm) if isinstance(rpm, str) else parse_rpm_pair(f"{rpm[0]}:{rpm[1]}")
         settings = settings.with_rpm(a, b)

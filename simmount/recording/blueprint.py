@@ -63,10 +63,7 @@ class _Plots:
         # x spans all data on whichever timeline is selected: an absolute range would be read
         # as ns on `time` (a 600…6000 rpm range became 0.6…6 µs); without one a sequence
         # timeline opens at ±1000 around the cursor
-        everything = rrb.TimeRange(
-            start=rrb.TimeRangeBoundary.infinite(), end=rrb.TimeRangeBoundary.infinite()
-        )
-        kw["axis_x"] = rrb.TimeAxis(view_range=everything)
+        kw["axis_x"] = rrb.TimeAxis(view_range=_everything())
         return rrb.TimeSeriesView(
             origin=origin or _common_root(contents),
             contents=contents,
@@ -74,6 +71,30 @@ class _Plots:
             plot_legend=rrb.PlotLegend(visible=False),
             **kw,
         )
+
+
+def _everything():
+    """The view range (−∞, +∞) as the Arrow array rerun stores, built from numpy buffers.
+
+    Equal to ``rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(), end=…infinite())`` (tested),
+    but rerun builds that one with ``pa.array(…)``, on which pyarrow first imports pandas to see
+    whether its input is a pandas object: +0.35 s on the first recording of a process. Arrays
+    made from buffers do not ask.
+    """
+    import pyarrow as pa
+    from rerun.blueprint.components import TimeRangeBatch
+    from rerun.encodings import TimeRangeBoundaryBatch
+
+    empty = pa.Array.from_buffers(pa.int64(), 0, [None, pa.py_buffer(b"")])
+
+    def infinite():
+        return pa.UnionArray.from_buffers(
+            type=TimeRangeBoundaryBatch._ARROW_DATATYPE, length=1,
+            buffers=[None, pa.py_buffer(np.array([3], np.int8)), pa.py_buffer(np.array([0], np.int32))],
+            children=[pa.nulls(0), empty, empty, pa.nulls(1)],
+        )
+
+    return pa.StructArray.from_arrays([infinite(), infinite()], fields=list(TimeRangeBatch._ARROW_DATATYPE))
 
 
 def _common_root(paths) -> str:

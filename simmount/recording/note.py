@@ -17,9 +17,11 @@ from pathlib import Path
 import rerun as rr
 import rerun.blueprint as rrb
 
+from .pandas_hold import holding
 from .recorder import SDK_VERSION
 
 
+@holding
 def write_note_recording(path, name: str, summary_md: str) -> None:
     """Write ``path`` (replaced if it exists) as a minimal recording that says why.
 

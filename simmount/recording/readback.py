@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .pandas_hold import holding
+
 
 def read_recording(path) -> dict:
     """Read an ``.rrd`` back: ``{entity path: {component: list of arrays}, ...}`` plus
@@ -50,11 +52,14 @@ def read_blueprint(path) -> dict:
     return best or {}
 
 
+@holding
 def verify_recording(path) -> str | None:
-    """Why ``path`` is not a complete, readable ``.rrd`` (None when it is): the footer the sink
-    writes when finalised is there and every chunk decodes. The SDK's file sink only logs a
-    write error (a full disk, a file-size limit) from its own thread, so this is how a
-    caller learns of one."""
+    """Why ``path`` is not a complete, readable ``.rrd`` (None when it is): the footer and
+    manifest the sink writes when finalised are there, and every store's manifest reads. The
+    SDK's file sink only logs a write error (a full disk, a file-size limit) from its own
+    thread; after one it writes nothing more, so the footer is missing or its chunks point
+    past the end of the file — which is how a caller learns of one. (Reading the manifest
+    costs ~0.02 s on a 40 MB run; decoding every chunk, as before, 0.1–0.2 s.)"""
     import warnings
 
     from rerun.chunk import RrdReader
@@ -62,8 +67,12 @@ def verify_recording(path) -> str | None:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # "RRD file has no footer/manifest" is only a warning
-            for _ in RrdReader(str(path)).stream():
-                pass
+            reader = RrdReader(str(path))
+            stores = reader.recordings()
+            if not stores:
+                return "no recording in it"
+            for st in stores + reader.blueprints():
+                reader.store(store=st)
     except Exception as e:  # the reader raises RuntimeError, OSError or the promoted warning
         text = str(e).splitlines()[0] if str(e) else type(e).__name__
         if "no footer" in text:

@@ -18,6 +18,7 @@ import rerun as rr
 
 from . import maps, scene, series, sink, style
 from .blueprint import blueprint
+from .pandas_hold import holding
 
 SDK_VERSION = rr.__version__
 
@@ -41,6 +42,7 @@ class RunRecorder:
         Without it they come from the first logged chunk.
     """
 
+    @holding
     def __init__(self, path, system, name: str, display_scale: float | None = None, *, expected=None):
         self.path = Path(path)
         self.system = system
@@ -71,6 +73,7 @@ class RunRecorder:
         self.series = series.SeriesLogger(self.rec, system, True)
 
     # -- setup ---------------------------------------------------------------
+    @holding
     def log_static(self, settings_md: str, profile) -> None:
         """Settings text and the speed profile (monotonic: an ``rpm`` timeline)."""
         self._settings_md = settings_md
@@ -173,6 +176,7 @@ class RunRecorder:
         self.series.choose_units(pk["x_cg"], pk["theta"], pk["defl"], pk["resp"])
 
     # -- histories -----------------------------------------------------------
+    @holding
     def log_chunk(self, h, frames_per_s: float | None = None, flush_samples: int = 8000) -> None:
         """Buffer one chunk of a `TimeHistory`; log the buffer (columnar, with its 3D
         frames) once it holds ``flush_samples`` samples. ``frames_per_s``: rate of the
@@ -183,6 +187,7 @@ class RunRecorder:
         if sum(b.n_samples for b in self._buf) >= flush_samples:
             self.flush()
 
+    @holding
     def flush(self) -> None:
         """Log the buffered chunks now."""
         if not self._buf:
@@ -219,12 +224,14 @@ class RunRecorder:
             scene.log_transient(self.rec, self.system, h, pick, idx, self.display_scale, self.arrow_scale)
 
     # -- after the run -------------------------------------------------------
+    @holding
     def log_envelope(self, env: dict) -> None:
         """Per-period run-up envelope (time and rpm) beside the core's |F|(rpm)."""
         self.flush()
         if self._bp_logged:
             self.series.envelope(env, self._time_of_rpm())
 
+    @holding
     def log_orders(self, ro) -> None:
         """Order cuts on both timelines and the colormaps of a `RunOrders`."""
         self.flush()
@@ -258,6 +265,7 @@ class RunRecorder:
             return np.arange(np.floor(p.min_rpm), p.max_rpm + 1e-9, scene.ODS_STEP_RPM)
         return p.rpm(np.arange(0.0, p.duration_s + 1e-9, scene.ODS_CYCLE_S))
 
+    @holding
     def log_ods(self, shapes) -> None:
         """Frames of the operating deflection shapes (`simmount.response.OperatingShapes` at `ods_speeds`)."""
         self.flush()
@@ -281,6 +289,7 @@ class RunRecorder:
         scene.log_ods(self.rec, self.system, shapes, idx, phases, which, self.display_scale, self.arrow_scale)
         self._has_ods = True
 
+    @holding
     def log_events(self, events) -> None:
         """(time_s, rpm, level, text) entries for the events view (logged at `finish`)."""
         self._events.extend(events)
@@ -318,6 +327,7 @@ class RunRecorder:
         )
         return "\n".join(notes)
 
+    @holding
     def finish(self, summary_md: str, complete: bool) -> None:
         """Write the summary and events, mark complete/incomplete, write the final
         default blueprint and finalise the file (idempotent)."""

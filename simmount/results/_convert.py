@@ -3,6 +3,8 @@ drawn or written (``plot(path=None)``)."""
 
 from __future__ import annotations
 
+import contextlib
+import sys
 from pathlib import Path
 
 
@@ -13,6 +15,11 @@ def pandas():
     except ImportError as e:
         raise ImportError("to_dataframe() needs pandas, which is not installed: "
                           "pip install 'simmount[dataframe]' (or pip install pandas)") from e
+    # a recording held pandas back from pyarrow (simmount.recording.pandas_hold): let it look again
+    lib = sys.modules.get("pyarrow.lib")
+    if lib is not None:
+        with contextlib.suppress(Exception):
+            _ = lib._pandas_api.pd
     return pd
 
 

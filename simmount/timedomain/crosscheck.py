@@ -151,6 +151,48 @@ def resonance_mask(
     return ~np.any(near, axis=1)
 
 
+# A resonance is passed quasi-statically when crossing its half-power band Δf takes ≥ 30 of the
+# mode's response times 1/(π Δf), i.e. η = ḟ / Δf² ≤ π/30: then the swept response follows the
+# steady state (Eq. 14) through the peak.
+QUASI_STATIONARY_ETA = np.pi / 30
+
+
+def sweep_rates(profile, orders, modes_hz, zeta) -> list:
+    """How fast each excited order sweeps through each coupled mode it crosses.
+
+    For order k crossing mode n (f_n, ζ_n) in a profile segment of crank acceleration α:
+    the half-power bandwidth Δf = 2 ζ_n f_n [Hz], the sweep rate ḟ = k |α| / 2π [Hz/s] and
+    η = ḟ / Δf²; quasi-stationary when η ≤ `QUASI_STATIONARY_ETA`.
+
+    Returns
+    -------
+    list of dict
+        ``order``, ``mode`` (1-based, as `coupled_modes` numbers them), ``freq_hz``,
+        ``half_power_bandwidth_hz``, ``sweep_rate_hz_s``, ``eta``, ``quasi_stationary``;
+        the first crossing of each (order, mode), by order then mode.
+    """
+    f_n = np.asarray(modes_hz, float)
+    z = np.broadcast_to(np.asarray(zeta, float), f_n.shape)
+    segs = [sg for sg in profile.segments() if sg[0] < profile.duration_s] or profile.segments()[:1]
+    out = []
+    for k in orders:
+        for n, (fn, zn) in enumerate(zip(f_n, z, strict=True)):
+            for t0, t1, w0, a, _ in segs:
+                if a == 0:
+                    continue
+                w1 = w0 + a * (min(t1, profile.duration_s) - t0)
+                lo, hi = sorted((k * w0 / (2 * np.pi), k * w1 / (2 * np.pi)))
+                if lo <= fn <= hi:
+                    bw = 2.0 * zn * fn
+                    rate = k * abs(a) / (2 * np.pi)
+                    eta = rate / bw**2 if bw > 0 else np.inf
+                    out.append({"order": float(k), "mode": n + 1, "freq_hz": float(fn),
+                                "half_power_bandwidth_hz": float(bw), "sweep_rate_hz_s": float(rate),
+                                "eta": float(eta), "quasi_stationary": bool(eta <= QUASI_STATIONARY_ETA)})
+                    break
+    return out
+
+
 def rms_rel_error(y, ref, axis=-1) -> np.ndarray:
     """RMS(y − ref) / RMS(ref) along `axis`."""
     y, ref = np.asarray(y), np.asarray(ref)

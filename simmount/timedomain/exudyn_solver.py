@@ -113,13 +113,12 @@ class ChunkSolver:
         nm = force.shape[0]
         f_ext = np.zeros_like(zf)
         f_ext[: 3 * nm] = force.reshape(3 * nm, -1)  # force on each interface node
-        # einsum, not BLAS: a threaded OpenBLAS gemm here spins its worker threads,
-        # which then steal the (shared, 2-core) CPU from the next Exudyn chunk
-        mv = lambda a, b: np.einsum("ij,js->is", a, b)
-        rhs = f_ext - mv(fr["k"], zf)
+        # (the run holds BLAS to one thread: a threaded OpenBLAS gemm would spin its worker
+        # threads, which then steal the shared 2-core CPU from the next Exudyn chunk)
+        rhs = f_ext - fr["k"] @ zf
         if fr["d"] is not None:  # rows (n, 6 + n): engine columns are zero in the physical model
-            rhs -= mv(fr["d"], z_t)
-        return mv(fr["m_inv"], rhs)
+            rhs -= fr["d"] @ z_t
+        return fr["m_inv"] @ rhs
 
     def read(self, first: bool = False) -> dict:
         """Sensor data of the last chunk on the output grid t = j · output_every · h.

@@ -7,9 +7,23 @@ import numpy as np
 
 # cross-check → (short label, what it compares, how the value is judged, tolerance): the README's table
 CROSSCHECK_TARGETS = {
+    "order2_rms_rel_err": (
+        "order 2 / exact transient",
+        "2nd-order cut vs the same cut of the exact linear transient of the same sweep, every block: "
+        "RMS rel. difference (worst mount)",
+        "error",
+        5e-3,
+    ),
     "order2_median_ratio": (
+        "order 2 / exact, median",
+        "2nd-order cut / the exact linear transient's cut, median over mounts and every block",
+        "ratio",
+        5e-3,
+    ),
+    "eq14_median_ratio": (
         "order 2 / Eq. 14",
-        "2nd-order cut (computed order tracking) / Eq. 14, median over mounts and blocks away from resonances",
+        "2nd-order cut (computed order tracking) / Eq. 14, median over mounts and the blocks where the sweep "
+        "is quasi-stationary (away from resonances it passes faster)",
         "ratio",
         0.02,
     ),
@@ -34,6 +48,12 @@ CROSSCHECK_TARGETS = {
     "history_rms_rel_err": (
         "history vs exact",
         "mount-force history vs the exact state-space integration, RMS rel. error",
+        "error",
+        5e-3,
+    ),
+    "exudyn_segment_rms_rel_err": (
+        "exact vs Exudyn, segment",
+        "the exact solver's mount-force history vs Exudyn's over a segment started from its state, RMS rel. error",
         "error",
         5e-3,
     ),

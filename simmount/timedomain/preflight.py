@@ -37,7 +37,7 @@ def check_time_domain(system: MountSystem, file) -> None:
 
 
 def preflight(system: MountSystem, settings, modes, file, name: str, record: bool, out, logs_dir,
-              force: bool) -> tuple:
+              force: bool, exudyn: bool = True) -> tuple:
     """Every check of a run with resolved ``settings``; returns (estimate, claimed .rrd or None).
 
     Parameters
@@ -50,9 +50,12 @@ def preflight(system: MountSystem, settings, modes, file, name: str, record: boo
         Scenario name, cleaned into the recording's file name.
     out : Path or None
         The user's ``--out`` (must not exist), else a new name under ``logs_dir``.
+    exudyn : bool
+        The run integrates in Exudyn (its model's needs are checked); False for the exact solver.
     """
     settings.check_step(float(modes.freq_hz.max()), file=file)
-    check_time_domain(system, file)
+    if exudyn:
+        check_time_domain(system, file)
     est = resources.runup_estimate(system, settings, record)
     # the step decides the cost when it is given, else the duration does
     where = (file, "runup.step_s") if settings.step_s is not None else settings.where("duration_s")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import runup_orders
+from . import crosscheck, runup_orders
 from .inspection import CROSSCHECK_TARGETS, verdict
 from .settings import RunSettings
 from .time_history import TimeHistory
@@ -58,6 +58,7 @@ class RunReport:
             "solver": {
                 "name": s.solver,
                 "step_s": s.step(),
+                "step_chosen_by": s.step_note,
                 "damping": s.damping,
                 "start": s.start,
                 "profile": s.profile,
@@ -77,42 +78,15 @@ class RunReport:
             + (f" ({self.error})" if self.error else ""),
             f"  speed {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm ({s.profile}), start {s.start}, "
             f"damping {s.damping}",
-            f"  {s.solver}, h = {s.step():.3g} s, {self.steps} steps, {self.simulated_s:.3g} s simulated in "
-            f"{self.wall_s:.2f} s (Exudyn integration {self.integration_wall_s:.2f} s, recording "
-            f"{self.record_wall_s:.2f} s)",
+            f"  {s.solver}, h = {s.step():.3g} s ({s.step_note}), {self.steps} steps, {self.simulated_s:.3g} s "
+            f"simulated in {self.wall_s:.2f} s ({'exact update' if s.solver == 'exact' else 'Exudyn integration'} "
+            f"{self.integration_wall_s:.2f} s, recording {self.record_wall_s:.2f} s)",
         ]
         for k, v in self.peak_mount_force_N.items():
             lines.append(f"  peak |F| mount {k}: {v:.1f} N")
         for k, v in self.peak_response_disp_m.items():
             lines.append(f"  peak |u| {k}: {v:.3e} m")
-        cc = self.crosscheck
-        if cc:
-            if "eig_max_rel_err" in cc:
-                lines.append(f"  eigenfrequencies vs core: max rel. error {cc['eig_max_rel_err']:.1e}")
-            if "order2_median_ratio" in cc:
-                lines.append(
-                    f"  2nd-order cut / Eq. (14) median {cc['order2_median_ratio']:.4f} "
-                    f"({cc.get('order2_blocks', 0)} blocks of {runup_orders.REVS_PER_BLOCK} revolutions, "
-                    f"{cc.get('order2_mask', '')})"
-                )
-            if "order_median_ratio" in cc:
-                lines.append(
-                    "  order cuts / their Eq. (14), median: "
-                    + ", ".join(f"order {k}: {v:.4f}" for k, v in cc["order_median_ratio"].items())
-                )
-            if "envelope_median_ratio" in cc:
-                lines.append(
-                    f"  envelope / |FRF| median {cc['envelope_median_ratio']:.4f} "
-                    f"({cc.get('envelope_windows', 0)} periods away from resonances)"
-                )
-            if "history_rms_rel_err" in cc:
-                lines.append(
-                    f"  history vs state-space reference: RMS rel. error {cc['history_rms_rel_err']:.2e}"
-                )
-            if "steady_max_rel_err" in cc:
-                lines.append(
-                    f"  steady-state amplitudes vs Eq. (14): max rel. error {cc['steady_max_rel_err']:.2e}"
-                )
+        lines += crosscheck_lines(self.crosscheck)
         for k, v in self.nonlinear.get("peak_departure", {}).items():
             lines.append(f"  nonlinear mount {k}: peak |F| {100 * v:+.1f} % vs linear")
         if self.rrd is not None and not self.complete:
@@ -120,13 +94,81 @@ class RunReport:
         return "\n".join(lines)
 
 
-def settings_markdown(name: str, s: RunSettings, exudyn_version: str) -> str:
+def _ok(key: str, value: float) -> str:
+    ok, target = verdict(key, value)
+    return f"({target}) {'ok' if ok else 'MISSED'}"
+
+
+def crosscheck_lines(cc: dict) -> list:
+    """One verdict line per cross-check of a run (its value, the target, ok or MISSED)."""
+    out = []
+    if "eig_max_rel_err" in cc:
+        v = cc["eig_max_rel_err"]
+        out.append(f"  eigenfrequencies, Exudyn linearised vs core: max rel. error {v:.1e} {_ok('eig_max_rel_err', v)}")
+    if "order2_rms_rel_err" in cc:
+        v, r = cc["order2_rms_rel_err"], cc["order2_median_ratio"]
+        ok = verdict("order2_rms_rel_err", v)[0] and verdict("order2_median_ratio", r)[0]
+        out.append(
+            f"  order 2 vs the exact linear transient of the same sweep: RMS rel. difference {v:.2e} "
+            f"({verdict('order2_rms_rel_err', v)[1]}), median ratio {r:.5f} ({verdict('order2_median_ratio', r)[1]}), "
+            f"{cc['order2_blocks']} of {cc['order2_blocks_total']} blocks {'ok' if ok else 'MISSED'}")
+    elif "order2_blocks_total" in cc:
+        out.append(f"  order 2 vs the exact linear transient: no block usable of {cc['order2_blocks_total']} MISSED")
+    elif "order2_check" in cc:
+        out.append(f"  order 2 vs the exact linear transient: {cc['order2_check']}")
+    if "eq14_median_ratio" in cc:
+        v = cc["eq14_median_ratio"]
+        out.append(
+            f"  order 2 vs Eq. (14) where the sweep is quasi-stationary: median ratio {v:.4f}, {cc['eq14_blocks']} of "
+            f"{cc['eq14_blocks_total']} blocks of {runup_orders.REVS_PER_BLOCK} revolutions ({cc.get('eq14_mask', '')}) "
+            f"{_ok('eq14_median_ratio', v)}")
+    sw = cc.get("sweep_rate")
+    if sw:
+        eta = np.array([d["eta"] for d in sw])
+        slow = [d for d in sw if d["quasi_stationary"]]
+        fast = [d for d in sw if not d["quasi_stationary"]]
+        lo = min(sw, key=lambda d: d["eta"])
+        out.append(
+            f"  sweep rate vs half-power bandwidth, η = ḟ/Δf² over {len(sw)} crossed resonances: {eta.min():.3g} "
+            f"({lo['freq_hz']:.1f} Hz, order {lo['order']:g}) to {eta.max():.3g}; quasi-stationary "
+            f"(η ≤ {crosscheck.QUASI_STATIONARY_ETA:.3g}): {len(slow)}, masked for Eq. (14): {len(fast)}")
+    if "order_median_ratio" in cc:
+        v = cc["order_median_ratio_worst"]
+        out.append("  order cuts / their Eq. (14), median: "
+                   + ", ".join(f"order {k}: {x:.4f}" for k, x in cc["order_median_ratio"].items())
+                   + f"; worst {v:.4f} {_ok('order_median_ratio_worst', v)}")
+    if "envelope_median_ratio" in cc:
+        v = cc["envelope_median_ratio"]
+        out.append(f"  per-period envelope / Eq. (14): median {v:.4f}, {cc.get('envelope_windows', 0)} periods "
+                   f"({cc.get('envelope_mask', '')}) {_ok('envelope_median_ratio', v)}")
+    if "history_rms_rel_err" in cc:
+        v = cc["history_rms_rel_err"]
+        out.append(f"  history vs the state-space reference: RMS rel. error {v:.2e} {_ok('history_rms_rel_err', v)}")
+    elif "history_check" in cc:
+        out.append(f"  history vs the state-space reference: {cc['history_check']}")
+    if "exudyn_segment_rms_rel_err" in cc:
+        v = cc["exudyn_segment_rms_rel_err"]
+        a, b = cc["exudyn_segment_s"]
+        out.append(f"  history vs Exudyn ({cc['exudyn_segment_solver']}) on t = {a:.4g}–{b:.4g} s from the exact "
+                   f"state: RMS rel. error {v:.2e} {_ok('exudyn_segment_rms_rel_err', v)}")
+    elif "exudyn_segment" in cc:
+        out.append(f"  history vs Exudyn on a segment: {cc['exudyn_segment']}")
+    for key, what in (("steady_max_rel_err", "steady-state mount forces"),
+                      ("steady_response_max_rel_err", "steady-state response")):
+        if key in cc:
+            out.append(f"  {what} vs Eq. (14): max rel. error {cc[key]:.2e} {_ok(key, cc[key])}")
+    return out
+
+
+def settings_markdown(name: str, s: RunSettings, exudyn_version: str | None) -> str:
     p = s.speed_profile()
     return (
         f"# Run-up: {name}\n\n| setting | value |\n|---|---|\n"
         f"| profile | {s.profile}: {p.speed_rpm[0]:.0f} → {p.speed_rpm[-1]:.0f} rpm in {p.duration_s:g} s |\n"
         f"| start | {s.start}{f' (ramp {s.ramp_s:g} s)' if s.start == 'ramp' else ''} |\n"
-        f"| damping | {s.damping} |\n| solver | Exudyn {exudyn_version} {s.solver}, h = {s.step():.4g} s |\n"
+        f"| damping | {s.damping} |\n"
+        f"| solver | {'exact discrete-time modal update' if s.solver == 'exact' else f'Exudyn {exudyn_version} {s.solver}'}, "
+        f"h = {s.step():.4g} s ({s.step_note}) |\n"
         f"| output | every {s.output_every()} step(s) |\n"
     )
 

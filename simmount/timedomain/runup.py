@@ -1,9 +1,11 @@
 """Orchestration of a time-domain run-up: `run_scenario` → `RunReport`.
 
-Flow: settings → speed profile → Exudyn model (from the same `MountSystem`) →
-step check → initial state → solve in chunks (progress, Ctrl-C, fault checks,
-each chunk logged to the recording as it arrives) → histories → cross-checks
-against the frequency-domain core and the state-space reference → summary.
+Flow: settings (solver and step, `resolved_settings`) → speed profile → the solver: the
+Exudyn model (from the same `MountSystem`) or the exact discrete-time modal update
+(``solver = "exact"``, `exact_solver`) → step check → initial state → solve in chunks
+(progress, Ctrl-C, fault checks, each chunk logged to the recording as it arrives) →
+histories → cross-checks against the frequency-domain core, the state-space reference
+(or, for the exact solver, Exudyn on a segment) → order analysis → summary.
 
 What it assembles lives beside it: the histories in `time_history`, the report and its
 Markdown in `run_report`, the checks of a finished run in `runup_checks`, the Exudyn
@@ -21,7 +23,7 @@ import numpy as np
 
 from .. import interrupts, resources
 from ..assembly import assemble
-from ..errors import OutputError, SimulationError
+from ..errors import InputError, OutputError, SimulationError
 from ..excitation import Unbalance
 from ..io.paths import new_output, remove_if_empty
 from ..model import MountSystem
@@ -30,13 +32,16 @@ from ..response import operating_shapes
 from . import crosscheck as xc
 from . import runup_checks as checks
 from . import runup_orders
+from . import segment_check
+from .exact_solver import ExactSolver
 from .finalise import finish_recording
 from .inspection import run_events
 from .nonlinear import MountNonlinearity
 from .preflight import preflight
 from .run_report import RunReport, settings_markdown, summary_markdown
 from .settings import RunSettings
-from .statespace import initial_state
+from .statespace import damping_matrix, initial_state
+from .step_rule import modal_damping_ratios
 from .time_history import TimeHistory, history_from_chunk
 
 
@@ -48,7 +53,8 @@ def unique_log_path(scenario_name: str, logs_dir: Path = Path("logs"), now: date
 
 
 def run_scenario(
-    scenario, rpm=None, duration_s=None, out=None, progress=None, record: bool = True, force: bool = False
+    scenario, rpm=None, duration_s=None, out=None, progress=None, record: bool = True, force: bool = False,
+    solver=None,
 ) -> RunReport:
     """Run the scenario's run-up (the CLI's ``simmount run``).
 
@@ -66,10 +72,12 @@ def run_scenario(
     progress : callable(fraction_done, eta_s), optional
     force : bool
         Run even if the resource estimate passes a limit (`simmount.resources`).
+    solver : str, optional
+        Override ``[runup] solver``, checked as ``--solver`` (e.g. ``"exact"``).
     """
     from ..io.runup_settings import with_overrides  # the io layer checks the overrides as it checks [runup]
 
-    settings = with_overrides(getattr(scenario, "runup", None) or RunSettings(), rpm, duration_s)
+    settings = with_overrides(getattr(scenario, "runup", None) or RunSettings(), rpm, duration_s, solver)
     nonlinear = (getattr(scenario, "nonlinear", None) or {}) if settings.nonlinear else {}
     excitation = getattr(scenario, "excitation", None) or scenario.unbalance
     return run(
@@ -116,29 +124,49 @@ def run(
     `simmount.engine.EngineExcitation`, every order of which drives the run from the
     integrated crank angle; its highest order sets the excitation frequency the step
     and the sampling must resolve.
-    """
-    # the exudyn imports (exudyn_*), kept out of `import simmount`
-    from . import exudyn_linearised as exl
-    from . import exudyn_model as ex
-    from . import exudyn_solver as exs
 
+    BLAS is held to one thread for the run (`simmount.blas`): its products are small, and a
+    threaded OpenBLAS spins worker threads that steal the CPU Exudyn needs between chunks.
+    """
+    from ..blas import single_threaded_blas
+
+    with single_threaded_blas():
+        return _run(system, unbalance, settings, nonlinear, name, out, progress, record, source, keep_history,
+                    force, logs_dir, orders)
+
+
+def _run(system, unbalance, settings, nonlinear, name, out, progress, record, source, keep_history, force,
+         logs_dir, orders) -> RunReport:
+    """`run` (its docstring), with BLAS held to one thread."""
     wall0 = time.perf_counter()
     if not isinstance(unbalance, Unbalance):
         settings = _replace(settings, max_order=max(ld.order for ld in unbalance.order_loads()))
     file = source or settings.source
     nonlinear = {k: v for k, v in (nonlinear or {}).items() if isinstance(v, MountNonlinearity) and v.any()}
+    exact = settings.solver == "exact"
+    if exact and nonlinear:
+        raise InputError(*settings.where("solver"), f"is 'exact' while mounts {', '.join(sorted(nonlinear))} have "
+                         "nonlinear stops (the exact update is for linear equations)",
+                         "'auto', 'rk44', 'rk67' or 'generalized_alpha', or runup.nonlinear = false")
+    if not exact or settings.crosscheck:
+        # the exudyn imports (exudyn_*), kept out of `import simmount`
+        from . import exudyn_linearised as exl
+        from . import exudyn_model as ex
+        from . import exudyn_solver as exs
     profile = settings.speed_profile()
     mats = assemble(system)
     modes = coupled_modes(system)
-    settings = settings.resolved(modes.freq_hz)
+    orders_exc = _orders(unbalance)
+    zeta = _zeta(system, mats, settings.damping, modes)
+    settings = settings.resolved(modes.freq_hz, zeta, orders_exc)
     if record:
         from .. import recording  # imported before the claim: its import is no window for an empty file
-    est, rrd = preflight(system, settings, modes, file, name, record, out, logs_dir, force)
+    est, rrd = preflight(system, settings, modes, file, name, record, out, logs_dir, force, exudyn=not exact)
     h = settings.step()
-    versions = {"exudyn": ex.version()}
+    versions = {"exudyn": ex.version()} if not exact or settings.crosscheck else {}
     bytes_per_sample = est.file / max(est.samples, 1.0)
 
-    phase = "building the Exudyn model"
+    phase = "the exact solver's set-up" if exact else "building the Exudyn model"
     core = checks.core_curve(system, unbalance, settings, profile)
     cc: dict = {}
     ro = None
@@ -155,18 +183,27 @@ def run(
             recorder = recording.RunRecorder(rrd, system, name, display_scale=settings.display_scale,
                                              expected=core)
             versions["rerun_sdk"] = recorder.sdk_version
-        model = ex.build_model(system, unbalance, profile, settings.damping, nonlinear)
-        if settings.crosscheck:
-            phase = "the eigenfrequency check"
-            errs = xc.eig_rel_errors(exl.linearised_frequencies(model), modes.freq_hz)
-            cc["eig_max_rel_err"] = float(errs.max())
         x0, v0 = initial_state(system, unbalance, profile, settings.start, settings.damping, mats)
-        exs.set_initial_state(model, x0, v0)
-        if recorder is not None:
-            recorder.log_static(settings_markdown(name, settings, ex.version()), profile)
-        solver = exs.ChunkSolver(model, settings.solver, h, settings.output_every())
-        # chunks of whole output intervals: Exudyn's sensor clock restarts at each chunk's start
         k_out = settings.output_every()
+        if exact:
+            seg = (segment_check.segment_window(profile, orders_exc, modes.freq_hz, h * k_out)
+                   if settings.crosscheck else None)
+            solver = ExactSolver(system, unbalance, profile, settings.damping, h, k_out, x0, v0, mats,
+                                 keep_state_at=seg[0] if seg else None)
+            read_part = lambda first: solver.read(first=first)  # noqa: E731
+        else:
+            model = ex.build_model(system, unbalance, profile, settings.damping, nonlinear)
+            if settings.crosscheck:
+                phase = "the eigenfrequency check"
+                errs = xc.eig_rel_errors(exl.linearised_frequencies(model), modes.freq_hz)
+                cc["eig_max_rel_err"] = float(errs.max())
+            exs.set_initial_state(model, x0, v0)
+            solver = exs.ChunkSolver(model, settings.solver, h, k_out)
+            read_part = lambda first: history_from_chunk(  # noqa: E731
+                system, model, profile, unbalance, solver.read(first=first))
+        if recorder is not None:
+            recorder.log_static(settings_markdown(name, settings, versions.get("exudyn")), profile)
+        # chunks of whole output intervals: Exudyn's sensor clock restarts at each chunk's start
         chunk_len = max(1, round(settings.chunk_s / (k_out * h))) * k_out * h
         t_total = profile.duration_s
         limits = _stop_limits(system, nonlinear)
@@ -177,10 +214,9 @@ def run(
                 t_end = min(t_total, solver.t + chunk_len)
                 ti = time.perf_counter()
                 solver.solve(t_end)
-                raw = solver.read(first=(k == 0))
-                int_wall += time.perf_counter() - ti
-                part = history_from_chunk(system, model, profile, unbalance, raw)
+                part = read_part(k == 0)
                 k += 1
+                int_wall += time.perf_counter() - ti
                 bad = _fault(part, limits, system)
                 if recorder is not None:
                     # what this chunk and the recorder's buffer (≤ 8000 samples) will write, with margin
@@ -214,24 +250,30 @@ def run(
             peaks = {m: float(fm[i].max()) for i, m in enumerate(system.mount_names)}
             um = np.sqrt(np.sum(hist.response_disp**2, axis=1))
             peaks_u = {p: float(um[j].max()) for j, p in enumerate(system.response_points)}
+            f_ref = None
+            if complete and not exact and (settings.crosscheck or nonlinear):
+                phase = "the cross-checks" if settings.crosscheck else "the nonlinear comparison"
+                f_ref = checks.reference_forces(system, unbalance, settings, profile, hist, x0, v0, mats)
             if complete and settings.crosscheck:
                 phase = "the cross-checks"
-                cc.update(checks.run_crosscheck(
-                    system, unbalance, settings, profile, hist, modes, x0, v0, mats, bool(nonlinear)
-                ))
+                cc.update(checks.run_crosscheck(system, unbalance, settings, profile, hist, modes, f_ref,
+                                                bool(nonlinear)))
+                if exact and solver.kept_state is not None:
+                    phase = "the Exudyn cross-check segment"
+                    cc.update(segment_check.exudyn_segment(system, unbalance, settings, profile, hist,
+                                                           solver.kept_state, modes.freq_hz, zeta, orders_exc))
             if complete and nonlinear:
                 phase = "the nonlinear comparison"
-                nl_report = checks.nonlinear_departure(
-                    system, unbalance, settings, profile, hist, x0, v0, mats, nonlinear
-                )
+                nl_report = checks.nonlinear_departure(system, hist, f_ref, nonlinear)
             if complete and orders:
                 phase = "the order analysis"
                 to = time.perf_counter()
                 ro = runup_orders.analyse_run(
-                    system, unbalance, hist, profile, settings.damping, modes.freq_hz, settings.start, settings.ramp_s
+                    system, unbalance, hist, profile, settings.damping, modes.freq_hz, settings.start, settings.ramp_s,
+                    reference=None if nonlinear or not settings.crosscheck else f_ref, zeta=zeta,
                 )
                 if ro is not None and settings.crosscheck:
-                    cc.update(ro.crosscheck())
+                    cc.update(ro.crosscheck(exact=exact))
                 orders_wall = time.perf_counter() - to
             if recorder is not None and complete:
                 phase = "recording the envelopes and the order analysis"
@@ -251,7 +293,7 @@ def run(
             remove_if_empty(rrd)  # claimed, never written
         if recorder is not None:
             finish_recording(recorder, rrd, name,
-                             settings_markdown(name, settings, versions["exudyn"])
+                             settings_markdown(name, settings, versions.get("exudyn"))
                              + f"\n\n**INCOMPLETE: {error}** during {phase}, at t = {t_now:.4g} s simulated\n")
         raise
 
@@ -288,6 +330,31 @@ def run(
     if not complete:
         raise SimulationError(f"{error}; the recording {rrd} is marked incomplete" if rrd else error, rrd=rrd)
     return report
+
+
+def resolved_settings(system, excitation, settings: RunSettings, modes=None, mats=None) -> RunSettings:
+    """``settings`` with the solver and step chosen for ``system`` under ``excitation``
+    (`RunSettings.resolved` with the coupled modes, their damping ratios and the orders)."""
+    mats = assemble(system) if mats is None else mats
+    modes = coupled_modes(system) if modes is None else modes
+    if not isinstance(excitation, Unbalance):
+        settings = _replace(settings, max_order=max(ld.order for ld in excitation.order_loads()))
+    return settings.resolved(modes.freq_hz, _zeta(system, mats, settings.damping, modes), _orders(excitation))
+
+
+def _orders(excitation) -> tuple:
+    """The excitation's engine orders (2 for Eqs. 12–13)."""
+    if isinstance(excitation, Unbalance):
+        return (2.0,)
+    return tuple(sorted({float(ld.order) for ld in excitation.order_loads()}))
+
+
+def _zeta(system, mats, damping: str, modes) -> np.ndarray:
+    """Damping ratio of each coupled mode: the paper's ζ ("modal"), or from the damped
+    eigenvalues ("physical")."""
+    if damping == "modal":
+        return np.full(modes.freq_hz.shape, float(system.modal_damping_ratio))
+    return modal_damping_ratios(mats.m, mats.k, damping_matrix(system, mats, damping))
 
 
 def _replace(r, **kw):

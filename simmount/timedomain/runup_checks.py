@@ -1,10 +1,15 @@
 """The checks of a finished run against the frequency-domain core and the state-space
 reference, and the frequency-domain curves logged beside its envelopes.
 
+* `reference_forces`: the mount forces of the exact linear transient of the same sweep
+  (`statespace`, independent of Exudyn), computed once per run and shared by the history
+  check, the nonlinear comparison and the order analysis's whole-sweep check;
 * `run_crosscheck`: the envelope (order tracking) against |FRF| of Eq. (14) at the
   instantaneous speed away from resonances, at constant speed the steady-state complex
-  amplitudes, and the history against the state-space integration (`statespace`); an
-  engine's level over each engine cycle (`crosscheck.engine_level_check`);
+  amplitudes, and the history against the reference (an Exudyn run only: the exact
+  solver *is* the reference); an engine's level over each engine cycle
+  (`crosscheck.engine_level_check`);
+* `exudyn_segment`: the exact solver's run against Exudyn on a short segment (`segment_window`);
 * `nonlinear_departure`: the peak mount forces of a run with nonlinear mounts against the
   linear state-space reference;
 * `core_curve`, `envelopes`: Eq. (14) over the run's speed range and the run's envelopes,
@@ -21,25 +26,38 @@ from ..excitation import Unbalance
 from ..order_response import excitation_response
 from ..response import unbalance_response
 from . import crosscheck as xc
-from .statespace import reference_response
+from .statespace import ModalStepper
 
 
-def _reference(system, unbalance, settings, profile, hist, x0, v0, mats):
+CIRCULAR = ("not checked: the exact solver is the state-space reference itself (the check would be "
+            "circular); checked against Exudyn on a segment instead (exudyn_segment_*)")
+
+
+def reference_forces(system, unbalance, settings, profile, hist, x0, v0, mats) -> np.ndarray:
+    """Mount forces of the exact linear transient on the run's sample times [N], shape
+    (n_mounts, 3, S) (`statespace.ModalStepper`, one step per sample; the force rows
+    K_m B_m x (+ C_m B_m ẋ with physical damping) projected onto the modes before the states
+    are formed)."""
     t = hist.time_s
-    ref = reference_response(system, unbalance, profile, settings.damping, t, x0, v0, mats=mats)
-    defl = np.einsum("mjn,ns->mjs", mats.mount_b, ref.x)
-    force = np.einsum("mij,mjs->mis", mats.mount_k, defl)
+    st = ModalStepper(system, unbalance, profile, settings.damping, t[1] - t[0], x0, v0, mats)
+    nm, n = len(system.mounts), st.n
+    c_out = np.zeros((3 * nm, 2 * n))
+    c_out[:, :n] = np.einsum("mij,mjn->min", mats.mount_k, mats.mount_b).reshape(3 * nm, n)
     if settings.damping == "physical":
-        force = force + np.einsum("mij,mjn,ns->mis", mats.mount_c, mats.mount_b, ref.v)
-    resp = np.einsum("pjn,ns->pjs", mats.response_phi, ref.x)
-    return force, resp
+        c_out[:, n:] = np.einsum("mij,mjn->min", mats.mount_c, mats.mount_b).reshape(3 * nm, n)
+    w0 = st.w[:, None].copy()
+    _, w, _ = st.advance(t.size - 1)
+    return st.outputs(np.concatenate([w0, w], axis=1), c_out).reshape(nm, 3, -1)
 
 
-def run_crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, mats, is_nonlinear) -> dict:
+def run_crosscheck(system, unbalance, settings, profile, hist, modes, f_ref, is_nonlinear) -> dict:
+    """The run's checks against Eq. (14) and, for an Exudyn run of a linear scenario, its history
+    against ``f_ref`` (`reference_forces`; None for the exact solver, whose history check would
+    be circular)."""
     if not isinstance(unbalance, Unbalance):
         cc = xc.engine_level_check(system, unbalance, settings, profile, hist)
         if not is_nonlinear:
-            cc.update(_history_check(system, unbalance, settings, profile, hist, x0, v0, mats))
+            cc.update(_history_check(system, hist, f_ref))
         return cc
     cc: dict = {}
     # envelope (order tracking) vs |FRF| at the instantaneous speed
@@ -79,22 +97,24 @@ def run_crosscheck(system, unbalance, settings, profile, hist, modes, x0, v0, ma
         if system.response_points:
             cc["steady_response_max_rel_err"] = steady_err(hist.response_disp, core.response_disp)
     if not is_nonlinear:
-        cc.update(_history_check(system, unbalance, settings, profile, hist, x0, v0, mats))
+        cc.update(_history_check(system, hist, f_ref))
     return cc
 
 
-def _history_check(system, unbalance, settings, profile, hist, x0, v0, mats) -> dict:
+def _history_check(system, hist, f_ref) -> dict:
     """Mount-force history vs the exact state-space integration of the linear run: RMS relative
-    error, worst mount and per mount."""
-    f_ref, _ = _reference(system, unbalance, settings, profile, hist, x0, v0, mats)
+    error, worst mount and per mount (None: the exact solver's run, `CIRCULAR`)."""
+    if f_ref is None:
+        return {"history_check": CIRCULAR}
     nm = len(system.mounts)
     e = xc.rms_rel_error(hist.mount_force.reshape(nm, -1), f_ref.reshape(nm, -1))
     return {"history_rms_rel_err": float(e.max()),
             "history_rms_rel_err_per_mount": {m: float(e[i]) for i, m in enumerate(system.mount_names)}}
 
 
-def nonlinear_departure(system, unbalance, settings, profile, hist, x0, v0, mats, nonlinear) -> dict:
-    f_lin, _ = _reference(system, unbalance, settings, profile, hist, x0, v0, mats)
+def nonlinear_departure(system, hist, f_lin, nonlinear) -> dict:
+    """Peak |F| per mount of a run with nonlinear mounts against the linear reference ``f_lin``
+    (`reference_forces`)."""
     lin = np.sqrt(np.sum(f_lin**2, axis=1)).max(axis=1)
     nl = hist.mount_force_magnitude().max(axis=1)
     dep = {m: float(nl[i] / lin[i] - 1) for i, m in enumerate(system.mount_names)}

@@ -8,8 +8,12 @@ response points' vertical displacement and the engine's six DOFs — go through
   colormaps and the cuts of `ORDERS` (the 2nd order of the unbalance and the even
   harmonics the nonlinear mounts add);
 * short-time spectra in time, the rpm × frequency colormaps;
-* the 2nd-order cut of each mount's |F| = √Σ|F_k|² over |F|(rpm) of Eq. (14) at the
-  block's speed, away from resonances: ``order2_median_ratio``;
+* the whole-sweep check: the 2nd-order cut of each mount's |F| = √Σ|F_k|² against the
+  same cut of the exact linear transient of the same sweep (`runup_checks.reference_forces`,
+  resampled by the same matrix), over every block: ``order2_*`` (`order_checks`);
+* the 2nd-order cut over |F|(rpm) of Eq. (14) at the block's speed where the sweep is
+  quasi-stationary, with each resonance's sweep rate against its half-power bandwidth:
+  ``eq14_*``, ``sweep_rate`` (`order_checks`);
 * every order of the excitation (an engine's orders, `simmount.excitation.OrderLoad`)
   cut the same way against its own frequency-domain response (`order_response.order_response`):
   ``order_median_ratio`` per order, away from the resonances of that order.
@@ -28,6 +32,7 @@ from .. import orders as od
 from ..assembly import assemble
 from ..order_response import order_response
 from . import crosscheck as xc
+from . import order_checks
 
 ORDERS = (2, 4, 6, 8)
 REVS_PER_BLOCK = 8  # order resolution 1/8; at 600 rpm a block lasts 0.8 s
@@ -59,10 +64,11 @@ class RunOrders:
     mount_eq14, response_eq14 : ndarray, shape (n_mounts, B), (n_resp, B)
         |F| [N] and |u_z| [m] of Eq. (14) at the block speeds.
     away : ndarray of bool, shape (B,)
-        Blocks whose whole speed span is away from every coupled mode
-        (`crosscheck.resonance_mask` at the block's first, centre and last speed).
+        Blocks whose whole speed span is away from every coupled mode the sweep passes
+        faster than quasi-stationary (`crosscheck.resonance_mask` at the block's first,
+        centre and last speed): where Eq. (14) applies.
     mask_note : str
-        Which blocks the ratio uses ("away from resonances" or all).
+        Which blocks the Eq. (14) ratio uses ("away from resonances" or all).
     order_axis : ndarray, shape (O,)
         Orders of the rpm × order maps [-].
     order_valid : ndarray of bool, shape (O, B)
@@ -89,6 +95,12 @@ class RunOrders:
         Blocks whose speed span keeps that order away from every coupled mode.
     paper : bool
         The excitation is Eqs. 12–13 (its cross-check keeps the ``order2_*`` keys only).
+    reference_cut : ndarray, shape (n_exc, n_mounts, B), or None
+        |F| of each excited order in the exact linear transient of the same sweep [N] (NaN
+        beyond the passband); None without one (the exact solver's run, nonlinear mounts).
+    sweep : tuple of dict
+        Each (order, coupled mode) the sweep crosses: its half-power bandwidth, the sweep
+        rate there and η = ḟ / Δf² (`crosscheck.sweep_rates`).
     """
 
     orders: tuple
@@ -121,6 +133,8 @@ class RunOrders:
     excited_response_frf: np.ndarray = None
     excited_away: np.ndarray = None
     paper: bool = True
+    reference_cut: np.ndarray = None
+    sweep: tuple = ()
 
     def cut(self, order: int) -> np.ndarray:
         """|F| of one order per mount [N], shape (n_mounts, B)."""
@@ -135,43 +149,17 @@ class RunOrders:
         i = self.excited_orders.index(order)
         return self.excited_mount_cut[i] / self.excited_mount_frf[i]
 
-    def crosscheck(self) -> dict:
-        """``order2_median_ratio``: median of `order2_ratio` over mounts and the blocks in `away`;
-        for an engine also ``order_median_ratio`` per excited order (its own blocks away from
-        resonances) and the one farthest from 1, ``order_median_ratio_worst``."""
-        out = self._order2() if self.paper or 2.0 in self.excited_orders else {}
-        if self.paper:
-            return out
-        per, blocks = {}, {}
-        for i, k in enumerate(self.excited_orders):
-            r = self.order_ratio(k)[:, self.excited_away[i]]
-            ok = np.isfinite(r)
-            if ok.any():
-                per[f"{k:g}"] = float(np.median(r[ok]))
-                blocks[f"{k:g}"] = int(self.excited_away[i].sum())
-        if per:
-            out["order_median_ratio"] = per
-            out["order_blocks"] = blocks
-            out["order_median_ratio_worst"] = max(per.values(), key=lambda v: abs(v - 1.0))
-        return out
-
-    def _order2(self) -> dict:
-        r = self.order2_ratio()[:, self.away]
-        ok = np.isfinite(r)
-        if not ok.any():
-            return {}
-        return {
-            "order2_median_ratio": float(np.median(r[ok])),
-            "order2_median_ratio_per_mount": {
-                m: float(np.median(r[i][ok[i]])) for i, m in enumerate(self.mount_names) if ok[i].any()
-            },
-            "order2_blocks": int(self.away.sum()),
-            "order2_mask": self.mask_note,
-        }
+    def crosscheck(self, exact: bool = False) -> dict:
+        """The order checks (`order_checks.run_checks`): the whole-sweep ``order2_*`` check
+        against the exact transient (``exact``: the run is that transient — circular, not
+        done), Eq. (14) where quasi-stationary ``eq14_*`` with ``sweep_rate``, and for an
+        engine ``order_median_ratio`` per excited order and ``order_median_ratio_worst``."""
+        return order_checks.run_checks(self, exact)
 
 
 def analyse_run(
-    system, unbalance, hist, profile, damping: str, modes_hz, start: str = "harmonic", ramp_s: float = 0.0
+    system, unbalance, hist, profile, damping: str, modes_hz, start: str = "harmonic", ramp_s: float = 0.0,
+    reference=None, zeta=None,
 ) -> RunOrders | None:
     """Order analysis of ``hist`` (a `TimeHistory`) and the Eq. (14) comparison.
 
@@ -189,6 +177,11 @@ def analyse_run(
         Coupled natural frequencies [Hz] (resonance mask).
     start, ramp_s :
         A ramped start excludes the blocks before 3 ramp_s from the comparison.
+    reference : ndarray, shape (n_mounts, 3, S), optional
+        Mount forces of the exact linear transient on the same samples (the whole-sweep check).
+    zeta : ndarray, shape (n,), optional
+        Damping ratio of each coupled mode (default the system's modal ζ): the half-power
+        bandwidths of the sweep-rate report.
 
     Returns
     -------
@@ -198,15 +191,16 @@ def analyse_run(
     revs = (hist.phase[-1] - hist.phase[0]) / (2 * np.pi)
     if hist.n_samples < 8 or revs < REVS_PER_BLOCK + 1:
         return None
-    ch = np.concatenate(
-        [hist.mount_force.reshape(3 * nm, -1), hist.response_disp[:, 2, :], hist.engine], axis=0
-    )
+    blocks = [hist.mount_force.reshape(3 * nm, -1), hist.response_disp[:, 2, :], hist.engine]
+    if reference is not None:  # the same resampling matrix for the reference: one product
+        blocks.append(np.asarray(reference).reshape(3 * nm, -1))
+    ch = np.concatenate(blocks, axis=0)
     ang = od.resample_to_angle(hist.time_s, hist.phase, ch, SAMPLES_PER_REV)
     spec = od.order_spectra(ang, profile.rpm, REVS_PER_BLOCK, max_order=MAP_MAX_ORDER)
     amp = spec.amplitude  # (channels, O, B)
     mount_map = od.magnitude(amp[: 3 * nm].reshape(nm, 3, *amp.shape[1:]), axis=1)
     resp_map = np.abs(amp[3 * nm : 3 * nm + nr])
-    eng = np.abs(amp[3 * nm + nr :])
+    eng = np.abs(amp[3 * nm + nr : 3 * nm + nr + 6])
     bins = [spec.bin_of(k) for k in ORDERS]
     valid = spec.valid[bins]  # (n_orders, B)
     nan = lambda a: np.where(valid[:, None, :], a, np.nan)
@@ -225,11 +219,16 @@ def analyse_run(
         core = None
     rate_rpm = float(np.max(np.abs(np.diff(profile.speed_rpm) / np.diff(profile.time_s))))
     span = (profile.rpm(spec.span_s[:, 0]), spec.rpm, profile.rpm(spec.span_s[:, 1]))
+    zeta = np.full(np.shape(modes_hz), system.modal_damping_ratio) if zeta is None else np.asarray(zeta)
+    sweep = xc.sweep_rates(profile, exc_orders, modes_hz, zeta)
 
     def away_of(order):
         f_exc = lambda rpm: order * np.asarray(rpm) / 60.0
+        # a resonance the sweep passes quasi-statically needs no mask: Eq. (14) holds through it
+        slow = {d["mode"] - 1 for d in sweep if d["order"] == order and d["quasi_stationary"]}
+        fn = np.array([f for i, f in enumerate(np.asarray(modes_hz)) if i not in slow])
         a = np.logical_and.reduce([
-            xc.resonance_mask(f_exc(r), modes_hz, rate_rpm * order / 60, system.modal_damping_ratio,
+            xc.resonance_mask(f_exc(r), fn, rate_rpm * order / 60, system.modal_damping_ratio,
                               start_hz=f_exc(profile.speed_rpm[0]))
             for r in span
         ])
@@ -247,6 +246,11 @@ def analyse_run(
     exc_mount = exc_nan(mount_map[:, exc_bins].transpose(1, 0, 2))
     exc_resp = exc_nan(resp_map[:, exc_bins].transpose(1, 0, 2))
     exc_mount_frf = np.array([r.mount_force_magnitude() for r in responses]).reshape(exc_mount.shape)
+    ref_cut = None
+    if reference is not None:
+        ref_rows = amp[3 * nm + nr + 6 :]
+        ref_map = od.magnitude(ref_rows.reshape(nm, 3, *ref_rows.shape[1:]), axis=1)
+        ref_cut = exc_nan(ref_map[:, exc_bins].transpose(1, 0, 2))
     exc_resp_frf = np.array([r.response_vertical() for r in responses]).reshape(exc_resp.shape)
 
     window = min(MAP_WINDOW_S, 0.25 * (hist.time_s[-1] - hist.time_s[0]))
@@ -287,4 +291,6 @@ def analyse_run(
         excited_response_frf=exc_resp_frf,
         excited_away=exc_away,
         paper=paper,
+        reference_cut=ref_cut,
+        sweep=tuple(sweep),
     )

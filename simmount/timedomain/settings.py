@@ -17,7 +17,8 @@ from .speed_profile import SpeedProfile
 
 PROFILES = ("linear", "constant", "table")
 STARTS = ("harmonic", "ramp", "rest")
-SOLVER_NAMES = ("auto", "rk44", "rk67", "generalized_alpha")
+SOLVER_NAMES = ("auto", "rk44", "rk67", "generalized_alpha", "exact")
+EXUDYN_SOLVERS = ("rk44", "rk67", "generalized_alpha")
 DAMPING_NAMES = ("modal", "physical")
 
 # Stability bound |ω h| on the imaginary axis of the explicit schemes (RK44: 2√2;
@@ -27,9 +28,13 @@ STABILITY_MARGIN = 0.5
 # Implicit generalized-α is unconditionally stable, but a mode with fewer steps per
 # period than this is integrated meaninglessly (period error ≫ 1 %).
 MIN_STEPS_PER_MODE_PERIOD = 8
-# Steps per period of max(f_exc,max, f_mode,max) for solver "auto" when a coupled mode
-# sits in the upper half of the excitation range (see RunSettings.resolved).
-HOT_STEPS_PER_PERIOD = 15.0
+# Steps per period of max(f_exc,max, f_mode,max) where ``steps_per_period`` is not given and
+# no accuracy rule applies (generalized-α).
+DEFAULT_STEPS_PER_PERIOD = 10.0
+# The exact solver's input is a quintic over each step, error ≤ (Ωh)⁶/46080 of its amplitude
+# (`statespace`): steps per sample so that this stays ≤ EXACT_INPUT_TOL at the highest
+# excitation frequency (1 step per 0.5 ms sample at 200 Hz: 1.3e-6).
+EXACT_INPUT_TOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -53,14 +58,15 @@ class RunSettings:
         rest with the full force at t = 0 (shows the transient).
     ramp_s : float
         Ramp-in duration [s].
-    solver : {"auto", "rk44", "rk67", "generalized_alpha"}
-        "auto" (see `resolved`): RK44, or RK67 when a coupled mode sits in the
-        upper half of the excitation range.
+    solver : {"auto", "rk44", "rk67", "generalized_alpha", "exact"}
+        The Exudyn scheme, "auto" (see `resolved`: RK44 or RK67, whichever reaches the
+        accuracy target with fewer evaluations), or "exact": the exact discrete-time modal
+        update of the linear equations (`exact_solver`; linear scenarios only).
     step_s : float or None
-        Time step [s]; None: 1 / (steps_per_period · max(f_exc,max, f_mode,max)).
-    steps_per_period : float
-        Steps per period of the highest excitation or coupled-mode frequency when
-        step_s is None.
+        Time step [s]; None: chosen by `resolved` (``auto_step_s``).
+    steps_per_period : float or None
+        Steps per period of the highest excitation or coupled-mode frequency, instead of
+        the accuracy rule (`step_rule`); the rule for generalized-α, default 10.
     output_rate_hz : float or None
         Sample rate of the histories [Hz]; None: every step. Rounded to a whole
         number of steps.
@@ -85,9 +91,13 @@ class RunSettings:
     max_order : float
         Highest engine order of the excitation (2: Eqs. 12–13); set by the run from its
         excitation, it scales the highest excitation frequency.
+    auto_step_s, exact_substeps, step_note :
+        Set by `resolved`: the step it chose [s], the exact solver's steps per sample, and
+        what limited the step (for the report).
     overridden : frozenset of str
-        Settings given on the command line (``"rpm"``, ``"duration_s"``): messages name
-        ``--rpm`` / ``--duration`` for them instead of the ``[runup]`` key.
+        Settings given on the command line (``"rpm"``, ``"duration_s"``, ``"solver"``):
+        messages name ``--rpm`` / ``--duration`` / ``--solver`` for them instead of the
+        ``[runup]`` key.
     """
 
     profile: str = "linear"
@@ -101,7 +111,7 @@ class RunSettings:
     ramp_s: float = 0.5
     solver: str = "auto"
     step_s: float | None = None
-    steps_per_period: float = 10.0
+    steps_per_period: float | None = None
     output_rate_hz: float | None = None
     damping: str = "modal"
     chunk_s: float = 0.5
@@ -114,6 +124,9 @@ class RunSettings:
     mode_max_hz: float | None = None
     overridden: frozenset = frozenset()
     max_order: float = 2.0
+    auto_step_s: float | None = None
+    exact_substeps: int = 1
+    step_note: str = ""
 
     def speed_profile(self) -> SpeedProfile:
         ramp = self.ramp_s if self.start == "ramp" else 0.0
@@ -124,27 +137,52 @@ class RunSettings:
             return SpeedProfile.constant(self.speed_rpm, self.duration_s, ramp, k)
         return SpeedProfile.table(self.table_time_s, self.table_rpm, ramp, k)
 
-    def resolved(self, modes_hz) -> RunSettings:
-        """Settings with ``solver="auto"`` replaced by a concrete scheme (and step density).
+    def resolved(self, modes_hz, zeta=0.0, orders=None) -> RunSettings:
+        """Settings with ``solver="auto"`` replaced by a concrete scheme and the step chosen.
 
-        A response dominated by a ζ = 0.3 % mode near the excitation amplifies the
-        integrator's frequency error ~1/ζ. Measured on the tests' 24-mode system
-        (constant speed, 193 Hz, next to the 194.4 Hz mode, 0.25 s): RK44 at 10 steps
-        per period 9.5 % amplitude error, RK67 0.3 %, RK67 at 20 steps 0.003 %. So
-        when a coupled mode lies between 0.5 and 1.05 f_exc,max: RK67 with at least
-        `HOT_STEPS_PER_PERIOD` steps per period; otherwise RK44 at ``steps_per_period``
-        (the resonant modes then get ≥ 2× as many steps per period; measured run-up
-        error on the default scenario 3e-4 RMS).
+        Parameters
+        ----------
+        modes_hz : ndarray, shape (n,)
+            Undamped coupled natural frequencies [Hz].
+        zeta : float or ndarray, shape (n,)
+            Their damping ratios (0: the most conservative).
+        orders : sequence of float, optional
+            The excitation's engine orders (default ``(max_order,)``).
+
+        An Exudyn RK scheme without ``step_s`` or ``steps_per_period``: the accuracy rule of
+        `step_rule` (the largest step whose estimated worst relative error of a mode's
+        response is ≤ 5e-3, within stability and the order analysis's sample rate), and for
+        "auto" RK44 or RK67, whichever takes fewer right-hand-side evaluations. "exact": the
+        sample interval the order analysis needs (or ``output_rate_hz``), divided into
+        steps so that the quintic input's error stays ≤ `EXACT_INPUT_TOL`.
         """
-        f = np.asarray(modes_hz)
+        from . import step_rule as sr
+
+        f = np.asarray(modes_hz, float)
         out = replace(self, mode_max_hz=float(f.max()) if f.size else None)
-        if self.solver != "auto":
-            return out
-        f_hi = self.speed_profile().max_excitation_hz()
-        hot = np.any((f >= 0.5 * f_hi) & (f <= 1.05 * f_hi))
-        if not hot:
-            return replace(out, solver="rk44")
-        return replace(out, solver="rk67", steps_per_period=max(self.steps_per_period, HOT_STEPS_PER_PERIOD))
+        orders = tuple(orders) if orders is not None else (self.max_order,)
+        prof = self.speed_profile()
+        if self.solver == "exact":
+            fs = self.output_rate_hz or sr.sample_rate_needed(prof.max_rpm)
+            w_exc = 2 * np.pi * prof.max_excitation_hz()
+            x = (46080.0 * EXACT_INPUT_TOL) ** (1 / 6)  # largest Ωh with (Ωh)⁶/46080 ≤ tol
+            sub = max(1, math.ceil(w_exc / (fs * x))) if self.step_s is None else 1
+            h = self.step_s or 1.0 / (fs * sub)
+            return replace(out, auto_step_s=None if self.step_s else h, exact_substeps=sub,
+                           step_note="the exact update: step = sample interval / "
+                                     f"{sub} (input error ≤ {EXACT_INPUT_TOL:g})")
+        if self.step_s is not None or self.steps_per_period is not None or self.solver == "generalized_alpha":
+            solver = "rk67" if self.solver == "auto" else self.solver
+            return replace(out, solver=solver, step_note="as given" if self.step_s or self.steps_per_period
+                           else f"{DEFAULT_STEPS_PER_PERIOD:g} steps per period")
+        schemes = ("rk44", "rk67") if self.solver == "auto" else (self.solver,)
+        z = np.broadcast_to(np.asarray(zeta, float), f.shape)
+        ch = sr.choose_explicit(prof, orders, 2 * np.pi * f, z, self.output_rate_hz, schemes)
+        why = {"accuracy": f"accuracy: estimated worst error {ch.error_estimate:.2g} ≤ {sr.ACCURACY_TARGET:g}",
+               "stability": "stability of the highest mode",
+               "output": f"the order analysis's sample rate (order {sr.CUT_MAX_ORDER:g} at top speed; "
+                         f"estimated worst error {ch.error_estimate:.2g})"}[ch.limited_by]
+        return replace(out, solver=ch.solver, auto_step_s=ch.step_s, step_note=why)
 
     def with_rpm(self, start_rpm: float, stop_rpm: float) -> RunSettings:
         """Override as from ``--rpm START:STOP`` (equal values: constant speed)."""
@@ -152,6 +190,10 @@ class RunSettings:
         if start_rpm == stop_rpm:
             return replace(self, profile="constant", speed_rpm=float(start_rpm), overridden=over)
         return replace(self, profile="linear", start_rpm=float(start_rpm), stop_rpm=float(stop_rpm), overridden=over)
+
+    def with_solver(self, solver: str) -> RunSettings:
+        """Override as from ``--solver``."""
+        return replace(self, solver=solver, overridden=self.overridden | {"solver"})
 
     def with_duration(self, duration_s: float) -> RunSettings:
         return replace(self, duration_s=float(duration_s), overridden=self.overridden | {"duration_s"})
@@ -163,6 +205,8 @@ class RunSettings:
             return "<command line>", "--duration"
         if key in ("start_rpm", "stop_rpm", "speed_rpm") and "rpm" in self.overridden:
             return "<command line>", "--rpm"
+        if key == "solver" and "solver" in self.overridden:
+            return "<command line>", "--solver"
         if key == "duration_s" and self.profile == "table":
             key = "table_time_s"
         return self.source, f"runup.{key}"
@@ -172,23 +216,27 @@ class RunSettings:
         return self.speed_profile().duration_s
 
     def step(self) -> float:
-        """The time step [s]: ``step_s``, or 1 / (steps_per_period · max(f_exc,max, f_mode,max))
-        (the highest coupled mode once `resolved` has seen it)."""
+        """The time step [s]: ``step_s``; the step `resolved` chose; or 1 / (steps_per_period ·
+        max(f_exc,max, f_mode,max)) — each rounded to a whole number of steps in the run."""
         if self.step_s is not None:
             return self.step_s
-        f = max(self.speed_profile().max_excitation_hz(), self.mode_max_hz or 0.0)
         t = self.simulated_s
-        return t / math.ceil(t * self.steps_per_period * f)  # a whole number of steps in the run
+        if self.auto_step_s is not None:
+            return t / math.ceil(t / self.auto_step_s - 1e-9)
+        f = max(self.speed_profile().max_excitation_hz(), self.mode_max_hz or 0.0)
+        spp = self.steps_per_period or DEFAULT_STEPS_PER_PERIOD
+        return t / math.ceil(t * spp * f)  # a whole number of steps in the run
 
     def output_every(self) -> int:
         """Steps between samples."""
         if self.output_rate_hz is None:
-            return 1
+            return self.exact_substeps if self.solver == "exact" else 1
         return max(1, int(round(1.0 / (self.output_rate_hz * self.step()))))
 
     def check_step(self, f_max_mode_hz: float, file=None) -> None:
         """Raise `InputError` if the run is shorter than two periods of the 2nd order at its
-        lowest speed, or the step too large for the highest mode or excitation."""
+        lowest speed, or the step too large for the highest mode (an Exudyn scheme) or the
+        excitation."""
         p = self.speed_profile()
         t_min = 2.0 / (2.0 * p.min_rpm / 60.0)
         if p.duration_s < t_min:
@@ -212,7 +260,7 @@ class RunSettings:
                     f"coupled mode ({f_max_mode_hz:.1f} Hz): {self.solver} needs h ≤ {bound:.3g} s",
                     f"a step ≤ {bound:.3g} s",
                 )
-        else:
+        elif self.solver == "generalized_alpha":  # "exact" is exact at any step: no bound from the modes
             bound = 1.0 / (MIN_STEPS_PER_MODE_PERIOD * f_max_mode_hz)
             if h > bound:
                 raise InputError(

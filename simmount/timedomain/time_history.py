@@ -71,12 +71,12 @@ def history_from_chunk(system: MountSystem, model, profile: SpeedProfile, unbala
     d_loc = np.einsum("mia,mis->mas", rot, d_glob)
     n = system.foundation.n_modes
     if n:
-        # einsum, not BLAS gemm: see exudyn_solver.ChunkSolver._foundation_acceleration
-        q = np.einsum("ij,js->is", model.t_found, raw["z_f"])
-        qtt = np.einsum("ij,js->is", model.t_found, raw["z_f_tt"])
-        phi_r = np.array([system.foundation.shape_at(p) for p in system.response_points]).reshape(-1, 3, n)
-        rd = np.einsum("pik,ks->pis", phi_r, q)
-        ra = np.einsum("pik,ks->pis", phi_r, qtt)
+        # BLAS products (held to one thread by the run: see exudyn_solver.ChunkSolver._foundation_acceleration)
+        q = model.t_found @ raw["z_f"]
+        qtt = model.t_found @ raw["z_f_tt"]
+        phi_r = np.array([system.foundation.shape_at(p) for p in system.response_points]).reshape(-1, n)
+        rd = (phi_r @ q).reshape(-1, 3, t.size)
+        ra = (phi_r @ qtt).reshape(-1, 3, t.size)
     else:
         q = np.zeros((0, t.size))
         rd = ra = np.zeros((len(system.response_points), 3, t.size))
