@@ -14,6 +14,7 @@ pytest.importorskip("exudyn")
 from test_cli import simmount
 
 from simmount.io.scenario import load_scenario
+from simmount.modes import coupled_modes
 from simmount.timedomain import run
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,20 +29,64 @@ def default_run():
 
 def test_order2_cut_matches_eq14_on_the_default_run(default_run):
     """Median of 2nd-order cut / |F| of Eq. (14) (the frequency-domain core, an independent
-    method) over mounts and the blocks away from resonances: within 2 % of 1 (the issue's
-    target; measured 0.9994 on the structure of 2026-12)."""
+    method) over mounts and the blocks where the sweep is quasi-stationary (away from the
+    resonances it passes faster): within 2 % of 1 (the issue's target; measured 0.9994–0.9996
+    on the structure of 2026-12)."""
     sc, r = default_run
     cc = r.crosscheck
-    assert abs(cc["order2_median_ratio"] - 1.0) < 0.02
-    assert set(cc["order2_median_ratio_per_mount"]) == set(sc.system.mount_names)
-    assert cc["order2_blocks"] >= 5
+    assert abs(cc["eq14_median_ratio"] - 1.0) < 0.02
+    assert set(cc["eq14_median_ratio_per_mount"]) == set(sc.system.mount_names)
+    assert cc["eq14_blocks"] >= 5
     ro = r.orders
     # the ratio is not one by construction: away from resonances each mount's cut spreads
     # around Eq. 14 (the median is not the trivial value of a copied curve)
     ratio = ro.order2_ratio()[:, ro.away]
     assert np.nanstd(ratio) > 1e-6
     # and the per-period envelope (a different estimator) agrees with the cut to 2 %
-    assert cc["order2_median_ratio"] == pytest.approx(cc["envelope_median_ratio"], abs=0.02)
+    assert cc["eq14_median_ratio"] == pytest.approx(cc["envelope_median_ratio"], abs=0.02)
+
+
+def test_order2_cut_matches_the_exact_transient_over_the_whole_sweep(default_run):
+    """The run's 2nd-order cut against the same cut of the exact linear transient of the same
+    sweep (the state-space reference, independent of Exudyn), in every block the passband
+    holds: ≥ 90 % of the blocks used (the issue's), RMS relative difference ≤ 5e-3 (the history
+    check's tolerance: the cut is a linear function of the history) and the median ratio
+    within 0.5 % of 1."""
+    sc, r = default_run
+    cc = r.crosscheck
+    assert cc["order2_blocks"] >= 0.9 * cc["order2_blocks_total"] and cc["order2_blocks_total"] == r.orders.rpm.size
+    assert cc["order2_rms_rel_err"] <= 5e-3
+    assert abs(cc["order2_median_ratio"] - 1.0) <= 5e-3
+    # every crossed resonance's sweep rate is reported against its half-power bandwidth
+    modes = {d["mode"] for d in cc["sweep_rate"]}
+    f2 = 2 * np.array([600.0, 6000.0]) / 60
+    fn = coupled_modes(sc.system).freq_hz
+    assert modes == {i + 1 for i, f in enumerate(fn) if f2[0] <= f <= f2[1]}
+    for d in cc["sweep_rate"]:  # closed form: Δf = 2ζf_n, ḟ = 2 · 270 rpm/s / 60
+        assert d["half_power_bandwidth_hz"] == pytest.approx(2 * 0.003 * d["freq_hz"], rel=1e-12)
+        assert d["sweep_rate_hz_s"] == pytest.approx(9.0, rel=1e-12)
+        assert d["eta"] == pytest.approx(9.0 / d["half_power_bandwidth_hz"] ** 2, rel=1e-12)
+
+
+def test_whole_sweep_check_sees_a_one_percent_error(default_run):
+    """The whole-sweep check is sensitive: against a reference whose forces are 1 % larger
+    (a stand-in for a run 1 % off) its median ratio reads 1/1.01 and its RMS difference 1 %
+    (the cut is linear in the forces; the resampler and spectra are the same for both)."""
+    from simmount.assembly import assemble
+    from simmount.timedomain import runup_checks, runup_orders
+    from simmount.timedomain.statespace import initial_state
+
+    sc, r = default_run
+    st, h = r.settings, r.history
+    prof = st.speed_profile()
+    mats = assemble(sc.system)
+    x0, v0 = initial_state(sc.system, sc.unbalance, prof, st.start, st.damping, mats)
+    ref = runup_checks.reference_forces(sc.system, sc.unbalance, st, prof, h, x0, v0, mats)
+    ro = runup_orders.analyse_run(sc.system, sc.unbalance, h, prof, st.damping, coupled_modes(sc.system).freq_hz,
+                                  reference=1.01 * ref)
+    cc = ro.crosscheck()
+    assert cc["order2_median_ratio"] == pytest.approx(1 / 1.01, abs=2e-3)
+    assert cc["order2_rms_rel_err"] == pytest.approx(0.01 / 1.01, abs=2e-3)
 
 
 def test_linear_run_has_no_higher_orders(default_run):
@@ -73,15 +118,48 @@ def test_bump_stops_create_higher_orders(default_run):
 
 
 def test_cli_run_json_and_plots(tmp_path):
-    """`simmount run --json --plot` on the default scenario (the default 20 s run): the
-    JSON's crosscheck.order2_median_ratio within 2 % of 1, two PNGs under logs/."""
+    """`simmount run --json --plot` on the default scenario (the default 20 s run): the JSON's
+    crosscheck has the whole-sweep order-2 check over ≥ 90 % of the blocks (order2_blocks of
+    order2_blocks_total, the issue's), Eq. 14 within 2 % of 1 where quasi-stationary, two PNGs
+    under logs/."""
     r = simmount("run", DEFAULT, "--json", "--plot", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    assert abs(out["crosscheck"]["order2_median_ratio"] - 1.0) < 0.02
+    cc = out["crosscheck"]
+    assert cc["order2_blocks"] >= 0.9 * cc["order2_blocks_total"] > 0
+    assert abs(cc["eq14_median_ratio"] - 1.0) < 0.02
     pngs = [Path(p) for p in out["plots"]]
     assert len(pngs) == 2 and all((tmp_path / p).read_bytes()[:4] == b"\x89PNG" for p in pngs)
     assert (tmp_path / out["rrd"]).stat().st_size > 0
+
+
+def test_cli_run_exact_solver_json(tmp_path):
+    """`simmount run --solver exact --json`: the exact update runs the default sweep; its history
+    check is reported as circular and replaced by Exudyn on a segment from the exact state,
+    within the history check's 5e-3 RMS (measured 5e-4); Eq. 14 within 2 % where
+    quasi-stationary; the text output has a verdict on every check line."""
+    r = simmount("run", DEFAULT, "--solver", "exact", "--json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    cc = out["crosscheck"]
+    assert out["solver"]["name"] == "exact"
+    assert "circular" in cc["history_check"] and "circular" in cc["order2_check"]
+    assert cc["exudyn_segment_rms_rel_err"] <= 5e-3 and cc["eig_max_rel_err"] <= 1e-6
+    a, b = cc["exudyn_segment_s"]
+    assert 0 <= a < b <= 20.0
+    assert abs(cc["eq14_median_ratio"] - 1.0) < 0.02
+    t = simmount("run", DEFAULT, "--solver", "exact", "--duration", "2", cwd=tmp_path)
+    assert t.returncode == 0, t.stderr
+    checks = [ln for ln in t.stdout.splitlines() if ln.startswith("  ") and (" vs " in ln or "/ Eq." in ln)
+              and not ln.startswith("  sweep rate")]  # the sweep-rate line is a report, not a check
+    assert checks and all(ln.rstrip().endswith(("ok", "MISSED")) or "not checked" in ln for ln in checks)
+
+
+def test_cli_run_bad_solver_exits_2_with_one_line(tmp_path):
+    r = simmount("run", DEFAULT, "--solver", "euler", cwd=tmp_path)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--solver" in lines[0] and "exact" in lines[0] and "Traceback" not in r.stderr
 
 
 def _fake_rrd(path: Path, mtime: float) -> Path:

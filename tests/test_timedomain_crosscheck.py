@@ -82,10 +82,11 @@ def test_runup_envelope_median_matches_frf(runup_sparse):
 def test_runup_history_matches_state_space(runup):
     """Cross-validation 3b: Exudyn's mount-force history vs the exact-discretisation
     state-space integration of the same linear equations, within 0.5 % RMS (the
-    issue's tolerance). RK67 at 10 steps per period: measured ~4e-4."""
+    issue's tolerance), and below the step rule's own estimate (`step_rule`: a worst case
+    it is meant to bound; measured 4–8× below it)."""
     system, r = runup
     assert r.settings.solver == "rk67"  # auto: modes up to 194 Hz sit in the upper excitation range
-    assert r.crosscheck["history_rms_rel_err"] < 5e-3
+    assert r.crosscheck["history_rms_rel_err"] <= r.settings.step_error_estimate <= 5e-3
 
 
 def test_runup_history_matches_state_space_sparse(runup_sparse):

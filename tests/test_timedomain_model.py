@@ -147,11 +147,12 @@ def test_equation_accelerations_equal_exudyn_accelerations(damping):
 
 
 def test_rotation_parametrisation_does_not_matter(monkeypatch):
-    """The Lie-group rotation-vector engine node (used) and Tait–Bryan angles give the same
-    mount-force history: within 5e-4 of the peak (the explicit Lie-group update converges
-    to ~1.4e-4 only, measured; Tait–Bryan to 1e-9; both 10× inside the 0.5 % checks).
-    On the Tait–Bryan model Exudyn's own ComputeODE2Eigenvalues agrees with
-    `linearised_frequencies` (1e-6), the linearisation the run's eigen check uses."""
+    """The rotation-vector engine node (used, its θ stepped as θ̇ = ω) and Tait–Bryan angles
+    (exact kinematics, ~2× the cost) give the same mount-force history: within 2e-5 of the peak
+    (measured 4e-6 in this start from rest: the first-order kinematics err by ~θ ≈ 1e-5 rad
+    relative). On the Tait–Bryan model Exudyn's own
+    ComputeODE2Eigenvalues agrees with `linearised_frequencies` (1e-6), the linearisation the
+    run's eigen check uses."""
     from simmount.timedomain.speed_profile import SpeedProfile
 
     system = make_system()
@@ -167,4 +168,20 @@ def test_rotation_parametrisation_does_not_matter(monkeypatch):
         cs.solve(0.3)
         forces[node] = cs.read()["force"]
     a, b = forces.values()
-    np.testing.assert_allclose(a, b, atol=5e-4 * np.abs(b).max())
+    np.testing.assert_allclose(a, b, atol=2e-5 * np.abs(b).max())
+
+
+@pytest.mark.parametrize("scale", [1e-2, 1e-4])
+def test_small_rotations_are_kept(scale):
+    """A run at 1/100 and 1/10,000 of the unbalance (engine rotations ~1e-7 and 1e-9 rad) is the
+    same linear problem scaled: the history check against the state-space reference stays at
+    the full amplitude's level, ≤ 5e-3 (the history check's tolerance; measured ~1e-4 at every
+    scale). Exudyn's Lie-group update of this node lost such rotations (18 % and 21 %)."""
+    from dataclasses import replace
+
+    from simmount.timedomain import RunSettings, run
+
+    u = replace(UNBALANCE, reciprocating_mass=UNBALANCE.reciprocating_mass * scale)
+    st = RunSettings(start_rpm=5000.0, stop_rpm=6000.0, duration_s=2.0)
+    r = run(make_system(), u, st, record=False, orders=False)
+    assert r.crosscheck["history_rms_rel_err"] <= 5e-3

@@ -7,8 +7,8 @@ Built from the same `MountSystem` and `assemble()` matrices as the
 frequency-domain core, never from re-derived inputs:
 
 * engine: one ``ObjectRigidBody`` (mass, full inertia tensor about the CG) on a
-  rotation-vector Lie-group node (`ENGINE_NODE`); at zero rotation its rotation
-  coordinates are θ_cg of Eq. (5);
+  rotation-vector node (`ENGINE_NODE`); at zero rotation its rotation coordinates are
+  θ_cg of Eq. (5);
 * mounts: one ``ObjectConnectorCartesianSpringDamper`` per mount between the mount
   point on the engine and on the foundation, with a symbolic spring-force user
   function f = K u + C v, K = R diag(k) Rᵀ (Eq. 3) and C = R diag(c) Rᵀ in vehicle
@@ -53,12 +53,11 @@ from .speed_profile import SpeedProfile
 esym = exu.symbolic
 
 
-# Engine node: the Lie-group rotation-vector node is ~40 % cheaper per explicit step
-# than Tait–Bryan angles here (a constant mass matrix). Its explicit Lie-group update
-# converges to ~1e-4 of the mount-force peak only (Tait–Bryan: 1e-9, measured), far
-# inside the 0.5 % tolerances. Exudyn 1.13.6's ComputeODE2Eigenvalues is wrong for
-# this node when user functions are present, hence
-# `exudyn_linearised.linearised_matrices`.
+# Engine node: the rotation-vector node is ~2× cheaper per explicit step than Tait–Bryan
+# angles here (a constant mass matrix); its rotation vector is stepped as θ̇ = ω, exact to
+# first order in θ (`exudyn_solver.ChunkSolver`: Exudyn's own Lie-group update of this
+# node loses rotations below ~1e-7 rad). Exudyn 1.13.6's ComputeODE2Eigenvalues is wrong for
+# this node when user functions are present, hence `exudyn_linearised.linearised_matrices`.
 ENGINE_NODE = "NodeRigidBodyRotVecLG"
 
 

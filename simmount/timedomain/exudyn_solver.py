@@ -61,6 +61,14 @@ class ChunkSolver:
         ss.linearSolver.solverType = exu.LinearSolverType.EigenDense
         ss.show.computationTime = False
         ti.explicit.computeEndOfStepAccelerations = model.accelerations == "exudyn"
+        # The engine's rotation vector θ is stepped as θ̇ = ω (its body-frame angular velocity),
+        # the exact θ̇ = T(θ)⁻¹ ω to first order in θ: the mount forces stay within 6e-8 (the
+        # default unbalance, rotations ~1e-5 rad) and 3e-5 (100×, ~1 mrad) of a Tait–Bryan
+        # model's, whose kinematics are exact (measured). Exudyn 1.13.6's Lie-group update
+        # instead composes rotations through √(1 − cos²(|θ|/2)), which cancels to nothing below
+        # ~1e-7 rad: 18 % error in the mount forces at 1/100 of the default unbalance, measured
+        # (tests/test_timedomain_model.py). Stepping θ plainly is also ~10 % cheaper.
+        ti.explicit.useLieGroupIntegration = False
         ti.newton.useModifiedNewton = True
         ti.newton.relativeTolerance = 1e-6
         ti.generalizedAlpha.spectralRadius = 0.9

@@ -91,9 +91,9 @@ class RunSettings:
     max_order : float
         Highest engine order of the excitation (2: Eqs. 12–13); set by the run from its
         excitation, it scales the highest excitation frequency.
-    auto_step_s, exact_substeps, step_note :
-        Set by `resolved`: the step it chose [s], the exact solver's steps per sample, and
-        what limited the step (for the report).
+    auto_step_s, exact_substeps, step_note, step_error_estimate :
+        Set by `resolved`: the step it chose [s], the exact solver's steps per sample, what
+        limited the step (for the report) and the accuracy rule's error estimate there.
     overridden : frozenset of str
         Settings given on the command line (``"rpm"``, ``"duration_s"``, ``"solver"``):
         messages name ``--rpm`` / ``--duration`` / ``--solver`` for them instead of the
@@ -127,6 +127,7 @@ class RunSettings:
     auto_step_s: float | None = None
     exact_substeps: int = 1
     step_note: str = ""
+    step_error_estimate: float | None = None
 
     def speed_profile(self) -> SpeedProfile:
         ramp = self.ramp_s if self.start == "ramp" else 0.0
@@ -182,7 +183,8 @@ class RunSettings:
                "stability": "stability of the highest mode",
                "output": f"the order analysis's sample rate (order {sr.CUT_MAX_ORDER:g} at top speed; "
                          f"estimated worst error {ch.error_estimate:.2g})"}[ch.limited_by]
-        return replace(out, solver=ch.solver, auto_step_s=ch.step_s, step_note=why)
+        return replace(out, solver=ch.solver, auto_step_s=ch.step_s, step_note=why,
+                       step_error_estimate=ch.error_estimate)
 
     def with_rpm(self, start_rpm: float, stop_rpm: float) -> RunSettings:
         """Override as from ``--rpm START:STOP`` (equal values: constant speed)."""
