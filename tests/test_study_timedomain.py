@@ -57,3 +57,16 @@ def test_each_sample_is_a_run_with_its_own_recording(tmp_path):
     direct = run(sc.system, sc.unbalance, ev.settings, nonlinear=nl, record=False)
     forces = store.column(r.path, "peak_force_N")
     np.testing.assert_allclose(forces[1], [direct.peak_mount_force_N[m] for m in sc.system.mount_names], rtol=1e-12)
+
+
+def test_linear_time_studies_take_the_exact_solver(tmp_path):
+    """`time_study` on a linear scenario (no stops) with ``solver = "auto"`` runs the exact
+    update; with stops (or a solver given) it keeps Exudyn."""
+    import dataclasses
+
+    sc = scenario(tmp_path)
+    assert time_study(sc, sc.study.inputs, sc.study).settings.solver == "auto"  # the stops need Exudyn
+    lin = dataclasses.replace(sc, nonlinear={})
+    assert time_study(lin, lin.study.inputs, lin.study).settings.solver == "exact"
+    given = dataclasses.replace(lin, runup=dataclasses.replace(lin.runup, solver="rk67"))
+    assert time_study(given, given.study.inputs, given.study).settings.solver == "rk67"

@@ -16,8 +16,8 @@ One ``.rrd`` per run with an embedded default blueprint. Modules, by concern:
 from .blueprint import blueprint
 from .note import write_note_recording
 from .readback import read_blueprint, read_recording, verify_recording
-from .recorder import SDK_VERSION, RunRecorder
+from .recorder import FLUSH_SAMPLES, SDK_VERSION, RunRecorder
 from .scene import equivalent_box as _equivalent_box
 
-__all__ = ["SDK_VERSION", "RunRecorder", "_equivalent_box", "blueprint", "read_blueprint", "read_recording",
+__all__ = ["FLUSH_SAMPLES", "SDK_VERSION", "RunRecorder", "_equivalent_box", "blueprint", "read_blueprint", "read_recording",
            "verify_recording", "write_note_recording"]

@@ -21,6 +21,9 @@ from .blueprint import blueprint
 from .pandas_hold import holding
 
 SDK_VERSION = rr.__version__
+# Samples buffered before they are logged: fewer, larger SDK calls (8000 → 20000 saved ~0.1 s of
+# the main thread on the default 20 s run, measured); a fault or Ctrl-C still logs the buffer.
+FLUSH_SAMPLES = 20000
 
 
 class RunRecorder:
@@ -177,7 +180,7 @@ class RunRecorder:
 
     # -- histories -----------------------------------------------------------
     @holding
-    def log_chunk(self, h, frames_per_s: float | None = None, flush_samples: int = 8000) -> None:
+    def log_chunk(self, h, frames_per_s: float | None = None, flush_samples: int = FLUSH_SAMPLES) -> None:
         """Buffer one chunk of a `TimeHistory`; log the buffer (columnar, with its 3D
         frames) once it holds ``flush_samples`` samples. ``frames_per_s``: rate of the
         transient 3D view (None: every k-th sample, ≥ 5 frames per period of the highest

@@ -96,16 +96,18 @@ class TimeStudy:
     def run_estimate(self):
         """`simmount.resources.Estimate` of one run (the nominal sample's system)."""
         from .. import resources
-        from ..modes import coupled_modes
+        from ..timedomain.runup import resolved_settings
 
         system = self.scenario.system
-        settings = self.settings.resolved(coupled_modes(system).freq_hz)
-        return resources.runup_estimate(system, settings, self.record)
+        excitation = getattr(self.scenario, "excitation", None) or self.scenario.unbalance
+        return resources.runup_estimate(system, resolved_settings(system, excitation, self.settings), self.record)
 
 
 def time_study(sc, inputs, spec, logs="logs", force: bool = False) -> TimeStudy:
     """The `TimeStudy` of scenario ``sc``: its typed ``runup`` settings with ``spec.time``'s
-    overrides, and its mounts' stops (``sc.nonlinear``)."""
+    overrides, and its mounts' stops (``sc.nonlinear``). A linear scenario (no stops) with
+    ``solver = "auto"`` runs the exact solver (`simmount.timedomain.exact_solver`), ~5× faster
+    than Exudyn on the default run; one with stops runs Exudyn."""
     settings = sc.runup
     if spec.time.rpm is not None:
         settings = settings.with_rpm(*spec.time.rpm)
@@ -113,5 +115,7 @@ def time_study(sc, inputs, spec, logs="logs", force: bool = False) -> TimeStudy:
         settings = settings.with_duration(spec.time.duration_s)
     settings = replace(settings, crosscheck=False)  # a study wants the run's peaks, not its self-checks
     nonlinear = dict(sc.nonlinear) if settings.nonlinear else {}
+    if settings.solver == "auto" and not any(nl.any() for nl in nonlinear.values()):
+        settings = replace(settings, solver="exact")  # a linear scenario: the exact update (docs/runup.md)
     return TimeStudy(replace(sc, structure=None), tuple(inputs), settings, nonlinear, str(logs), sc.name,
                      spec.time.record, force)

@@ -190,10 +190,13 @@ def mount_deflection(engine: np.ndarray, z_f: np.ndarray, offsets: np.ndarray) -
         s1 = np.where(small, 1 - a2 / 6 + a2 * a2 / 120, np.sin(ang) / np.where(small, 1.0, ang))
         s2 = np.where(small, 0.5 - a2 / 24 + a2 * a2 / 720, (1 - np.cos(ang)) / np.where(small, 1.0, a2))
     p = np.asarray(offsets, float)[:, :, None]  # (nm, 3, 1)
-    tp = np.cross(th.T[None, :, :], p.transpose(0, 2, 1), axis=-1).transpose(0, 2, 1)  # θ × p, (nm, 3, S)
-    ttp = np.cross(th.T[None, :, :], tp.transpose(0, 2, 1), axis=-1).transpose(0, 2, 1)  # θ × (θ × p)
-    rot_p_minus_p = s1[None, None, :] * tp + s2[None, None, :] * ttp  # (R − I) p
-    d = x[None, :, :] + rot_p_minus_p
+
+    def cross(a, b):  # a (3, S) × b (nm, 3, S) per sample
+        return np.stack([a[1] * b[:, 2] - a[2] * b[:, 1], a[2] * b[:, 0] - a[0] * b[:, 2],
+                         a[0] * b[:, 1] - a[1] * b[:, 0]], axis=1)
+
+    tp = cross(th, np.broadcast_to(p, (p.shape[0], 3, th.shape[1])))  # θ × p, (nm, 3, S)
+    d = x[None, :, :] + s1 * tp + s2 * cross(th, tp)  # x + (R − I) p, R − I = s1 θ̃ + s2 θ̃²
     nm = p.shape[0]
     if z_f.shape[0]:
         d = d - z_f[: 3 * nm].reshape(nm, 3, -1)

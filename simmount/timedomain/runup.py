@@ -219,8 +219,9 @@ def _run(system, unbalance, settings, nonlinear, name, out, progress, record, so
                 int_wall += time.perf_counter() - ti
                 bad = _fault(part, limits, system)
                 if recorder is not None:
-                    # what this chunk and the recorder's buffer (≤ 8000 samples) will write, with margin
-                    low = resources.disk_low(rrd.parent, (8000 + 2 * part.n_samples) * bytes_per_sample + (8 << 20))
+                    # what this chunk and the recorder's buffer will write, with margin
+                    low = resources.disk_low(
+                        rrd.parent, (recording.FLUSH_SAMPLES + 2 * part.n_samples) * bytes_per_sample + (8 << 20))
                     if low:
                         raise OutputError(low)
                     tr = time.perf_counter()

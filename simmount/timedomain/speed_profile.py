@@ -57,6 +57,9 @@ class SpeedProfile:
             raise ValueError("speed_rpm must be positive")
         object.__setattr__(self, "time_s", t)
         object.__setattr__(self, "speed_rpm", r)
+        # per segment: start time, ω0, α, φ0 (the hot path of every evaluation: built once)
+        segs = self.segments()
+        object.__setattr__(self, "_tables", tuple(np.array([sg[i] for sg in segs]) for i in (0, 2, 3, 4)))
 
     # constructors -------------------------------------------------------
     @staticmethod
@@ -105,13 +108,12 @@ class SpeedProfile:
 
     def _seg(self, t):
         t = np.asarray(t, float)
+        t0s, w0s, als, p0s = self._tables
+        if t0s.size == 2 and t.size and t.max() < t0s[1]:  # one segment reached: no lookup
+            b = lambda v: np.broadcast_to(v, t.shape)  # noqa: E731
+            return t - t0s[0], b(w0s[0]), b(als[0]), b(p0s[0])
         i = np.clip(np.searchsorted(self.time_s, t, side="right") - 1, 0, len(self.time_s) - 1)
-        segs = self.segments()
-        t0 = np.array([s[0] for s in segs])[i]
-        w0 = np.array([s[2] for s in segs])[i]
-        a = np.array([s[3] for s in segs])[i]
-        p0 = np.array([s[4] for s in segs])[i]
-        return t - t0, w0, a, p0
+        return t - t0s[i], w0s[i], als[i], p0s[i]
 
     def omega(self, t):
         """Crank speed ω(t) [rad/s]."""

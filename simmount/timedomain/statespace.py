@@ -303,7 +303,8 @@ class ModalStepper:
         coef = np.concatenate(hermite5(u, ut, utt, self.h), axis=0)  # (6 n_in, K): c_j of each input, j-major
         # drive_k = Σ_in Σ_j β_in j! Γ_j c_j,in: one (n_keep × 6 n_in) @ (6 n_in × K) product, real and imaginary parts
         g = (self.gamma[:, :, None] * self.beta[:, None, :]).reshape(self.lam.size, -1)
-        drive = (g.real @ coef) + 1j * (g.imag @ coef)
+        drive = np.empty((self.lam.size, n_steps), complex)
+        drive.real, drive.imag = g.real @ coef, g.imag @ coef
         w = first_order_recursion(self.ea, drive, self.w)
         self.w = w[:, -1].copy()
         self.steps += n_steps
