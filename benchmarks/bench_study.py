@@ -6,7 +6,10 @@
   on a LocalCluster of 2 workers: wall time;
 * throughput per worker against the in-process loop (the same batches, the same
   store writes): overhead ≤ 10 %;
-* 2 workers against 1: speed-up ≥ 1.7×;
+* 2 workers against 1: speed-up ≥ 1.7×, printed with the load average and the free cores
+  (cores − load) around each repeat and the cores the 2-worker run actually got (CPU seconds
+  of all processes / wall); when a second core was not free the scaling is marked as not
+  measurable here (a 2-worker run on one free core can show 1.0–1.3× whatever the code);
 * memory for 10⁶ samples (streaming): peak RSS of the client and the workers for 10⁶
   samples against 10⁴, each in a fresh process (bounded: about equal).
 
@@ -77,12 +80,14 @@ def bench_cluster(ev, logs: Path, n: int, repeats: int) -> dict:
     plan = make_plan("montecarlo", ev.inputs, n, 500, 3)
     walls = {"inprocess": [], "1": [], "2": []}
     cpu = {"inprocess": [], "1": [], "2": []}  # CPU seconds of all processes involved (load-independent)
+    loads = []  # 1-minute load average before each repeat
     with local_cluster(1) as c1, Client(c1) as k1, local_cluster(2) as c2, Client(c2) as k2:
         clusters = {"1": (c1, k1), "2": (c2, k2)}
         for c, _ in clusters.values():  # workers import simmount once
             run_study(ev, make_plan("montecarlo", ev.inputs, 1000, 500, 4), name="warm", logs=_fresh(logs),
                       scheduler=c.scheduler_address)
         for _ in range(repeats):
+            loads.append(os.getloadavg()[0])
             c0 = time.process_time()
             walls["inprocess"].append(run_study(ev, plan, name="bench", logs=_fresh(logs), workers=0).wall_s)
             cpu["inprocess"].append(time.process_time() - c0)
@@ -92,10 +97,19 @@ def bench_cluster(ev, logs: Path, n: int, repeats: int) -> dict:
                 walls[w].append(run_study(ev, plan, name="bench", logs=_fresh(logs), scheduler=c.scheduler_address,
                                           worker_writes=True).wall_s)  # as on the CLI's own LocalCluster
                 cpu[w].append(time.process_time() - c0 + sum(client.run(time.process_time).values()) - w0)
+    loads.append(os.getloadavg()[0])
     med = {k: statistics.median(v) for k, v in walls.items()}
     mcpu = {k: statistics.median(v) for k, v in cpu.items()}
+    cores = os.cpu_count() or 1
+    # the cores the 2-worker runs got: all processes' CPU seconds over the wall, per repeat
+    got = [c / w for c, w in zip(cpu["2"], walls["2"], strict=True)]
+    # our own client/scheduler use little CPU; another job's load leaves cores − load free for both workers
+    free = [max(0.0, cores - la) for la in loads]
+    trusted = min(free) >= 2.0 - 0.25 and statistics.median(got) >= 1.6
     return {"samples": n, "wall_s": med, "cpu_s": mcpu, "per_worker_vs_inprocess": med["inprocess"] / med["1"],
-            "two_vs_one": med["1"] / med["2"], "cpu_overhead": mcpu["1"] / mcpu["inprocess"] - 1, "walls": walls}
+            "two_vs_one": med["1"] / med["2"], "cpu_overhead": mcpu["1"] / mcpu["inprocess"] - 1, "walls": walls,
+            "loads": loads, "free_cores": free, "cores_got_by_two_workers": got, "scaling_trusted": trusted,
+            "cores": cores}
 
 
 def bench_10k(ev, logs: Path, limit_m: float) -> dict:
@@ -167,7 +181,13 @@ def main(argv) -> None:
               f"overhead {100 * (1 - c['per_worker_vs_inprocess']):.1f} %); CPU seconds of all processes: "
               f"in-process {c['cpu_s']['inprocess']:.2f}, 1 worker {c['cpu_s']['1']:.2f} (+{100 * c['cpu_overhead']:.1f} %),"
               f" 2 workers {c['cpu_s']['2']:.2f}")
-        print(f"  2 workers vs 1: {c['two_vs_one']:.2f}x (target >= 1.7x)")
+        print(f"  2 workers vs 1: {c['two_vs_one']:.2f}x (target >= 1.7x); load before each repeat and after: "
+              f"{', '.join(f'{x:.2f}' for x in c['loads'])} on {c['cores']} cores, free cores "
+              f"{min(c['free_cores']):.1f}–{max(c['free_cores']):.1f}; the 2-worker runs got "
+              f"{min(c['cores_got_by_two_workers']):.2f}–{max(c['cores_got_by_two_workers']):.2f} cores")
+        if not c["scaling_trusted"]:
+            print("  → the scaling cannot be measured here: a second core was not free for the 2-worker runs "
+                  "(another job held it), so 2 vs 1 worker says nothing about the code; rerun on a quiet machine")
         if "--no-million" not in argv:
             m = bench_memory(scenario, logs, (10**4, 10**6))
             a, z = m[10**4], m[10**6]

@@ -171,3 +171,40 @@ def test_summary_leads_with_peaks_and_cross_checks(recorded):
     heads = [line for line in text.splitlines() if line.startswith("## ")]
     assert heads[:3] == ["## Peaks", "## Cross-checks", "## Settings"]
     assert "order 2 / Eq. 14" in text and "inertia-equivalent box" in text
+
+
+def test_view_range_built_from_buffers_equals_rerun_own():
+    """The whole-run x range of the plots, built from numpy buffers (so that pyarrow never asks
+    for pandas), is the Arrow value rerun builds for TimeRange(−∞, +∞) itself."""
+    from simmount.recording.blueprint import _everything
+
+    own = rrb.components.TimeRangeBatch(
+        rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(), end=rrb.TimeRangeBoundary.infinite())
+    ).as_arrow_array()
+    assert _everything().equals(own)
+
+
+def test_a_recorded_run_imports_neither_pandas_nor_scipy_signal(tmp_path):
+    """In a fresh process, a recorded run (the CLI's main job, shortened) leaves pandas and
+    scipy.signal unimported (0.35 s and 0.7 s of start-up, measured); afterwards a DataFrame
+    still comes out, and pyarrow then converts pandas objects as pandas objects again."""
+    import subprocess
+    import sys
+    import textwrap
+    from pathlib import Path
+
+    code = textwrap.dedent(f"""
+        import sys
+        import simmount
+        r = simmount.run(duration_s=0.5, solver="exact", out={str(tmp_path / 'a.rrd')!r})
+        assert r.rrd is not None and r.complete
+        held = [m for m in ("pandas", "scipy.signal") if m in sys.modules]
+        df = r.to_dataframe()
+        import pandas as pd, pyarrow as pa
+        cat = pa.array(pd.Series(["a", "b", "a"], dtype="category"))
+        print(held, len(df) > 0, pa.types.is_dictionary(cat.type))
+    """)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=str(tmp_path),
+                         env=os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])})
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[] True True"
