@@ -135,24 +135,25 @@ def _root(f, lo=1e-4, hi=3.0):
 def test_auto_solver_choice():
     """The step rule in closed form (`step_rule`; default 600 → 6000 rpm in 20 s, order 2):
     the crank accelerates at α = 2π·5400/60/20 rad/s², so a swept resonance is no narrower
-    than w = √(2α) = 7.52 rad/s (ζω below it at ζ = 0.003); the order analysis needs 8 · 6000
-    / (30 · 0.8) = 2000 samples per second. Each expected step solves its error estimate
-    ω c x^p √(1 + x²) / w = 5e-3 with scipy's brentq."""
+    than √(2α) = 7.52 rad/s, and once passed it rings with a phase error weighed by 2ζω: the
+    width is w = min(√(2α), 2ζω) (ζ = 0.003); the order analysis needs 8 · 6000 / (30 · 0.8)
+    = 2000 samples per second. Each expected step solves its error estimate
+    ω c x^p √(1 + x²) / w = 5e-3 (x = ωh) with scipy's brentq."""
     alpha = 2 * np.pi * 5400 / 60 / 20
-    w = np.sqrt(2 * alpha)
+    w_of = lambda om: min(np.sqrt(2 * alpha), 2 * 0.003 * om)  # noqa: E731
     st = RunSettings()
     # a 5 Hz mode below the 20–200 Hz band: the output rate binds, RK44 (4 stages) is cheapest
     a = st.resolved([5.0], 0.003)
     assert (a.solver, a.step()) == ("rk44", pytest.approx(1 / 2000))
     # a 190 Hz mode in the band: RK67 at its accuracy limit
     om = 2 * np.pi * 190.0
-    x = _root(lambda x: om * 6.4e-4 * x**6 * np.sqrt(1 + x * x) / w - 5e-3)
+    x = _root(lambda x: om * 6.4e-4 * x**6 * np.sqrt(1 + x * x) / w_of(om) - 5e-3)
     b = st.resolved([5.0, 190.0], 0.003)
     assert b.solver == "rk67" and b.auto_step_s == pytest.approx(x / om, rel=1e-6)
     assert 20.0 / b.step() == np.ceil(20.0 / (x / om))  # a whole number of steps
     # RK44 asked for: its own accuracy limit at a 150 Hz mode
     om = 2 * np.pi * 150.0
-    x = _root(lambda x: om * 8.3e-3 * x**4 * np.sqrt(1 + x * x) / w - 5e-3)
+    x = _root(lambda x: om * 8.3e-3 * x**4 * np.sqrt(1 + x * x) / w_of(om) - 5e-3)
     assert RunSettings(solver="rk44").resolved([5.0, 150.0], 0.003).auto_step_s == pytest.approx(x / om, rel=1e-6)
     # a 3 kHz mode far above the band: its response is no narrower than its distance to the
     # band's top, ω − 2π·200 Hz (the stability bound, x = √2, would leave a pole error of

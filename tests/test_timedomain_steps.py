@@ -58,25 +58,32 @@ def test_pole_error_model_bounds_exudyn(solver, wh):
 
 
 def test_estimate_bounds_the_measured_error_at_coarser_steps():
-    """The rule's estimate e(h) stays above the history error Exudyn actually makes when the
-    step is forced coarser than the rule's: a 2 s sweep 5000 → 6000 rpm of the tests' 24-mode
-    system (its 194.4 Hz mode crossed near the end), RK67 at 1.0×, 1.3× and 1.6× the rule's
-    step, against the state-space reference (an independent integration)."""
+    """The rule's estimate e(h) bounds the error Exudyn actually makes, also when the step is
+    forced coarser than the rule's: a 2 s sweep 5000 → 6000 rpm of the tests' 24-mode system
+    (its 194.4 Hz mode crossed near the end, then ringing), RK67 at 1.0×, 1.3× and 1.6× the
+    rule's step, against the exact solver on the same samples (an independent integration of
+    the same linear equations; 1/100 of the unbalance keeps the rigid body's geometric
+    nonlinearity, 1 % of the passenger response at the full one, out of the comparison). The
+    passenger response, dominated by the 194.4 Hz mode, comes within 0.7–0.85 of e(h)
+    (measured): the model is not merely conservative; the mount forces stay far below it."""
     from dataclasses import replace
 
     from test_timedomain_model import UNBALANCE, make_system
 
     from simmount.timedomain import RunSettings, run
+    from simmount.timedomain import crosscheck as xc
 
     system = make_system()
-    base = RunSettings(start_rpm=5000.0, stop_rpm=6000.0, duration_s=2.0, solver="rk67", output_rate_hz=None)
-    r0 = run(system, UNBALANCE, base, record=False, orders=False)
-    h0 = r0.settings.auto_step_s
+    u = replace(UNBALANCE, reciprocating_mass=UNBALANCE.reciprocating_mass * 1e-2)
+    base = RunSettings(start_rpm=5000.0, stop_rpm=6000.0, duration_s=2.0, solver="rk67", crosscheck=False)
+    h0 = base.resolved(coupled_modes(system).freq_hz, 0.003).auto_step_s
     omega = 2 * np.pi * coupled_modes(system).freq_hz
-    prof = base.speed_profile()
-    width = sr.response_width(prof, (2.0,), omega, np.full(omega.shape, 0.003))
+    width = sr.response_width(base.speed_profile(), (2.0,), omega, np.full(omega.shape, 0.003))
     for f in (1.0, 1.3, 1.6):
         h = 2.0 / np.ceil(2.0 / (f * h0))
-        r = run(system, UNBALANCE, replace(base, step_s=h), record=False, orders=False)
+        a = run(system, u, replace(base, step_s=h), record=False, orders=False).history
+        b = run(system, u, replace(base, step_s=h, solver="exact"), record=False, orders=False).history
         est = sr.error_estimate(sr.SCHEMES["rk67"], h, omega, width, 2 * np.pi * 200.0)
-        assert r.crosscheck["history_rms_rel_err"] <= est, f
+        assert xc.rms_rel_error(a.mount_force.reshape(3, -1), b.mount_force.reshape(3, -1)).max() <= est, f
+        resp = xc.rms_rel_error(a.response_disp[:, 2], b.response_disp[:, 2]).max()
+        assert 0.5 * est <= resp <= est, f

@@ -4,19 +4,20 @@ An explicit Runge–Kutta scheme integrates a mode λ = −ζω + iω with a pol
 |δλ| ≈ ω c (ωh)^p √(1 + (ωh)²) (frequency error c (ωh)^p, growth or decay c (ωh)^{p+1}:
 `Scheme`, measured on Exudyn's own one-step propagator). The response of that mode to a
 forcing at Ω is ∝ 1/(iΩ − λ), so its relative error is |δλ| / |iΩ − λ|: largest where the
-excitation meets the mode, where |iΩ − λ| shrinks to the width the response peak can build
-up (`response_width`): ζω in a dwell, the sweep's own frequency scale √(dΩ/dt) when the
-order sweeps through the mode faster than that (a chirp resolves frequencies no finer), or
-the distance to the excitation band for a mode the orders never reach. The estimate
+excitation meets the mode, where |iΩ − λ| shrinks to the width the response can build up
+(`response_width`): ζω in a dwell; in a sweep through the mode first max(ζω, √(dΩ/dt))
+(a chirp resolves frequencies no finer than √(dΩ/dt)), then, once passed, the mode rings
+at its own frequency and its phase error grows as δω·t over its decay time, which weighs
+in as 2ζω (or 1/T for an undamped mode in a run of T) — the smaller of the two counts; for
+a mode the orders never reach, its distance to the excitation band. The estimate
 
     e(h) = max_n  ω_n c (ω_n h)^p √(1 + (ω_n h)²) / w_n
 
-is thus the worst steady-state relative error of any mode's response, an upper bound of the
-RMS error of a run (measured 3–6× below it; the history check reports the real one). The
-step is the largest with e(h) ≤ `ACCURACY_TARGET`, within the explicit stability bound, and
-no larger than the sample interval the order analysis needs (`sample_rate_needed`: order 8
-at the top speed, since the output is taken at the steps); of RK44 and RK67, `choose_explicit`
-takes the one needing fewer right-hand-side evaluations for the run.
+is the worst relative error of any mode's response. The step is the largest with
+e(h) ≤ `ACCURACY_TARGET`, within the explicit stability bound, and no larger than the
+sample interval the order analysis needs (`sample_rate_needed`: order 8 at the top speed,
+since the output is taken at the steps); of RK44 and RK67, `choose_explicit` takes the one
+needing fewer right-hand-side evaluations for the run.
 
 Nothing here is tuned to a particular structure: the modes, their damping and the speed
 profile decide.
@@ -85,6 +86,7 @@ def response_width(profile, orders, omega_n, zeta) -> np.ndarray:
     """
     omega_n = np.asarray(omega_n, float)
     floor = np.asarray(zeta, float) * omega_n
+    ring = np.maximum(2.0 * floor, 1.0 / profile.duration_s)  # a passed mode's ringing
     width = np.full(omega_n.shape, np.inf)
     segs = [sg for sg in profile.segments() if sg[0] < profile.duration_s] or profile.segments()[:1]
     for t0, t1, w0, a, _ in segs:
@@ -93,8 +95,9 @@ def response_width(profile, orders, omega_n, zeta) -> np.ndarray:
             lo, hi = k * min(w0, w1), k * max(w0, w1)
             inside = (omega_n >= lo) & (omega_n <= hi)
             dist = np.maximum(lo - omega_n, omega_n - hi)
-            cand = np.where(inside, math.sqrt(k * abs(a)), dist)
-            width = np.minimum(width, np.maximum(cand, floor))
+            swept = np.minimum(np.maximum(floor, math.sqrt(k * abs(a))), np.maximum(ring, floor))
+            cand = np.where(inside, swept, np.maximum(dist, floor))
+            width = np.minimum(width, cand)
     return width
 
 
