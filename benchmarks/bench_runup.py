@@ -9,7 +9,7 @@ interleaved (A B C A B C …) so that a change of the machine's load hits all al
 * **whole process**: ``simmount run`` and ``simmount run --solver exact`` as processes
   (interpreter start, imports, scenario, run, recording), wall and CPU;
 * **against solve_ivp at equal accuracy**: ``scipy.integrate.solve_ivp`` (DOP853) on the same
-  first-order linear system, its rtol tightened by 10× until its envelope error (RMS over all
+  first-order linear system, its rtol tightened from 1e-3 in ~3× steps until its envelope error (RMS over all
   excitation periods of the 2nd-order envelope against the exact state-space reference's,
   worst mount) is ≤ the Exudyn run's; then Exudyn runs (no recording) and solve_ivp runs
   interleaved, the ratio of the medians and the range of the pairwise ratios;
@@ -52,7 +52,8 @@ from simmount.timedomain.speed_profile import force_history
 from simmount.timedomain.statespace import damping_matrix, initial_state, reference_response
 
 ROOT = Path(__file__).resolve().parents[1]
-RTOLS = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+# tried loosest first: the comparison is against the cheapest solve_ivp that is as accurate as Exudyn
+RTOLS = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7, 1e-8, 1e-9)
 
 
 def load_now() -> dict:
@@ -180,7 +181,7 @@ def main(argv=None):
         f_ref = mount_forces(mats, ref.x, ref.v, st.damping)
         exu_err = envelope_error(h, h.mount_force, f_ref)
         for rtol in RTOLS:
-            wall, x, v = solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, rtol)
+            _, x, v = solve_ivp_run(system, unbalance, st, h.time_s, x0, v0, rtol)
             err = envelope_error(h, mount_forces(mats, x, v, st.damping), f_ref)
             if err <= exu_err:
                 ivp.update(rtol=rtol, envelope_err=err)

@@ -26,7 +26,6 @@ class _NoPandas:
     def find_spec(self, name, path=None, target=None):
         if name == "pandas" or name.startswith("pandas."):
             raise ModuleNotFoundError("pandas is held back while simmount records a run", name=name)
-        return None
 
 
 _FINDER = _NoPandas()

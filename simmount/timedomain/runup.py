@@ -31,8 +31,7 @@ from ..modes import coupled_modes
 from ..response import operating_shapes
 from . import crosscheck as xc
 from . import runup_checks as checks
-from . import runup_orders
-from . import segment_check
+from . import runup_orders, segment_check
 from .exact_solver import ExactSolver
 from .finalise import finish_recording
 from .inspection import run_events

@@ -28,7 +28,6 @@ from ..response import unbalance_response
 from . import crosscheck as xc
 from .statespace import ModalStepper
 
-
 CIRCULAR = ("not checked: the exact solver is the state-space reference itself (the check would be "
             "circular); checked against Exudyn on a segment instead (exudyn_segment_*)")
 
