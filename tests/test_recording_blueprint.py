@@ -208,3 +208,12 @@ def test_a_recorded_run_imports_neither_pandas_nor_scipy_signal(tmp_path):
                          env=os.environ | {"PYTHONPATH": str(Path(__file__).parents[1])})
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "[] True True"
+
+
+def test_transient_view_names_what_integrated_the_run(tmp_path):
+    """The transient 3D view says which solver stepped the run: Exudyn, or the exact update."""
+    for solver, words in (("rk44", "transient (Exudyn"), ("exact", "transient (exact update")):
+        path = tmp_path / f"{solver}.rrd"
+        run(make_system(), UNBALANCE, replace(SHORT, solver=solver), out=path)
+        names = [v[2] for v in _views(read_blueprint(path)).values()]
+        assert any(n.startswith(words) for n in names), names

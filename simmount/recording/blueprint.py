@@ -132,6 +132,7 @@ def blueprint(
     scene_points=None,
     n_modes: int = 0,
     units: dict | None = None,
+    transient_source: str = "Exudyn",
 ):
     """The default blueprint (see the module docstring).
 
@@ -162,6 +163,8 @@ def blueprint(
         Foundation modal coordinates.
     units : dict, optional
         Display units of ``x_cg``, ``theta``, ``defl``, ``resp`` (`series.SeriesLogger.units`).
+    transient_source : str
+        What integrated the run ("Exudyn", "exact update"): the transient view's name.
     """
     u = {"x_cg": "mm", "theta": "mrad", "defl": "mm", "resp": "µm"} | (units or {})
     plot = _Plots(ranges)
@@ -297,7 +300,7 @@ def blueprint(
             origin="world",
             eye_controls=eye,
             name=(
-                f"transient (Exudyn{transient_note}): E/T ×{display_scale:g}, foundation undeformed, "
+                f"transient ({transient_source}{transient_note}): E/T ×{display_scale:g}, foundation undeformed, "
                 f"forces {arrow_scale:g} m/N"
             ),
         )

@@ -77,9 +77,11 @@ class RunRecorder:
 
     # -- setup ---------------------------------------------------------------
     @holding
-    def log_static(self, settings_md: str, profile) -> None:
-        """Settings text and the speed profile (monotonic: an ``rpm`` timeline)."""
+    def log_static(self, settings_md: str, profile, source: str = "Exudyn") -> None:
+        """Settings text, the speed profile (monotonic: an ``rpm`` timeline) and what integrated
+        the run (named in the transient 3D view: "Exudyn", or "exact update")."""
         self._settings_md = settings_md
+        self._source = source
         self._profile = profile
         self._monotonic = bool(np.all(np.diff(profile.speed_rpm) >= 0)) and not profile.is_constant
         self.series.monotonic = self._monotonic
@@ -114,6 +116,7 @@ class RunRecorder:
             map_captions=self._map_captions,
             ranges=self.series.ranges if self._finished_data else None,
             transient_note=self._transient_note(),
+            transient_source=getattr(self, "_source", "Exudyn"),
             ods=self._has_ods,
             scene_points=np.vstack([s.foundation.points, s.mount_points_global()]),
             n_modes=s.foundation.n_modes,

@@ -201,7 +201,8 @@ def _run(system, unbalance, settings, nonlinear, name, out, progress, record, so
             read_part = lambda first: history_from_chunk(  # noqa: E731
                 system, model, profile, unbalance, solver.read(first=first))
         if recorder is not None:
-            recorder.log_static(settings_markdown(name, settings, versions.get("exudyn")), profile)
+            recorder.log_static(settings_markdown(name, settings, versions.get("exudyn")), profile,
+                                source="exact update" if exact else "Exudyn")
         # chunks of whole output intervals: Exudyn's sensor clock restarts at each chunk's start
         chunk_len = max(1, round(settings.chunk_s / (k_out * h))) * k_out * h
         t_total = profile.duration_s
