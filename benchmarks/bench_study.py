@@ -7,9 +7,10 @@
 * throughput per worker against the in-process loop (the same batches, the same
   store writes): overhead ≤ 10 %;
 * 2 workers against 1: speed-up ≥ 1.7×, printed with the load average and the free cores
-  (cores − load) around each repeat and the cores the 2-worker run actually got (CPU seconds
-  of all processes / wall); when a second core was not free the scaling is marked as not
-  measurable here (a 2-worker run on one free core can show 1.0–1.3× whatever the code);
+  (cores − load) around each repeat and the cores the 2-worker runs actually got (CPU
+  seconds of all processes / wall); when they did not get a second core (median < 1.6) the
+  scaling is marked as not measurable here (on one free core a 2-worker run shows 1.0–1.3×
+  whatever the code);
 * memory for 10⁶ samples (streaming): peak RSS of the client and the workers for 10⁶
   samples against 10⁴, each in a fresh process (bounded: about equal).
 
@@ -103,9 +104,10 @@ def bench_cluster(ev, logs: Path, n: int, repeats: int) -> dict:
     cores = os.cpu_count() or 1
     # the cores the 2-worker runs got: all processes' CPU seconds over the wall, per repeat
     got = [c / w for c, w in zip(cpu["2"], walls["2"], strict=True)]
-    # our own client/scheduler use little CPU; another job's load leaves cores − load free for both workers
+    # the load average (another job's, and ours, lagging by a minute) only hints at free cores; what
+    # decides is whether the 2-worker runs ran on two cores at all: CPU seconds per wall second ≥ 1.6
     free = [max(0.0, cores - la) for la in loads]
-    trusted = min(free) >= 2.0 - 0.25 and statistics.median(got) >= 1.6
+    trusted = statistics.median(got) >= 1.6
     return {"samples": n, "wall_s": med, "cpu_s": mcpu, "per_worker_vs_inprocess": med["inprocess"] / med["1"],
             "two_vs_one": med["1"] / med["2"], "cpu_overhead": mcpu["1"] / mcpu["inprocess"] - 1, "walls": walls,
             "loads": loads, "free_cores": free, "cores_got_by_two_workers": got, "scaling_trusted": trusted,
@@ -186,8 +188,13 @@ def main(argv) -> None:
               f"{min(c['free_cores']):.1f}–{max(c['free_cores']):.1f}; the 2-worker runs got "
               f"{min(c['cores_got_by_two_workers']):.2f}–{max(c['cores_got_by_two_workers']):.2f} cores")
         if not c["scaling_trusted"]:
-            print("  → the scaling cannot be measured here: a second core was not free for the 2-worker runs "
-                  "(another job held it), so 2 vs 1 worker says nothing about the code; rerun on a quiet machine")
+            print("  → the scaling cannot be measured here: the 2-worker runs did not get a second core (median "
+                  f"{statistics.median(c['cores_got_by_two_workers']):.2f} cores; another job held it), so 2 vs 1 "
+                  "worker says nothing about the code; rerun on a quiet machine")
+        elif min(c["free_cores"]) < 1.0:
+            print("  → the load average left no core free, yet the 2-worker runs got "
+                  f"{statistics.median(c['cores_got_by_two_workers']):.2f} cores (median): the other jobs yielded; "
+                  "the ratio stands, its absolute times do not")
         if "--no-million" not in argv:
             m = bench_memory(scenario, logs, (10**4, 10**6))
             a, z = m[10**4], m[10**6]
