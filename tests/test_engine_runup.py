@@ -61,3 +61,21 @@ def test_constant_speed_engine_level_equals_the_overall_frf():
     rep = run(paper_like_system(), inline3(primary_counterweights=True), st, record=False, orders=False)
     assert abs(rep.crosscheck["envelope_median_ratio"] - 1.0) < 5e-3
     assert rep.crosscheck["history_rms_rel_err"] < 5e-3
+
+
+def test_exact_solver_runs_every_order_and_agrees_with_exudyn(engine_run):
+    """The same in-line-3 run-up with ``solver = "exact"``: every order's cut against its Eq. (14)
+    within 2 % (as Exudyn's), the Exudyn segment from the exact state within the history check's
+    5e-3, and — stepped on Exudyn's own sample grid — the two runs' mount forces within it too
+    (two independent integrations of the same linear equations)."""
+    st = replace(engine_run.settings, solver="exact", auto_step_s=None, steps_per_period=None)
+    ex = run(paper_like_system(), inline3(), st, record=False)
+    cc = ex.crosscheck
+    for k, v in cc["order_median_ratio"].items():
+        assert abs(v - 1.0) < 0.02, (k, v)
+    assert cc["exudyn_segment_rms_rel_err"] <= 5e-3 and "circular" in cc["history_check"]
+    same = run(paper_like_system(), inline3(), replace(st, step_s=engine_run.settings.step()), record=False,
+               orders=False).history
+    np.testing.assert_allclose(same.time_s, engine_run.history.time_s, atol=1e-12)
+    fa, fb = same.mount_force.reshape(3, -1), engine_run.history.mount_force.reshape(3, -1)
+    assert np.sqrt(np.mean((fa - fb) ** 2) / np.mean(fb**2)) <= 5e-3

@@ -164,7 +164,7 @@ class RunSettings:
         orders = tuple(orders) if orders is not None else (self.max_order,)
         prof = self.speed_profile()
         if self.solver == "exact":
-            fs = self.output_rate_hz or sr.sample_rate_needed(prof.max_rpm)
+            fs = self.output_rate_hz or sr.output_rate_needed(prof.max_rpm, orders)
             w_exc = 2 * np.pi * prof.max_excitation_hz()
             x = (46080.0 * EXACT_INPUT_TOL) ** (1 / 6)  # largest Ωh with (Ωh)⁶/46080 ≤ tol
             sub = max(1, math.ceil(w_exc / (fs * x))) if self.step_s is None else 1

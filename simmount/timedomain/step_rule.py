@@ -15,8 +15,8 @@ a mode the orders never reach, its distance to the excitation band. The estimate
 
 is the worst relative error of any mode's response. The step is the largest with
 e(h) ≤ `ACCURACY_TARGET`, within the explicit stability bound, and no larger than the
-sample interval the order analysis needs (`sample_rate_needed`: order 8 at the top speed,
-since the output is taken at the steps); of RK44 and RK67, `choose_explicit` takes the one
+sample interval the output needs (`output_rate_needed`: the order analysis's order 8, or the
+top excited order, at the top speed, since the output is taken at the steps); of RK44 and RK67, `choose_explicit` takes the one
 needing fewer right-hand-side evaluations for the run.
 
 Nothing here is tuned to a particular structure: the modes, their damping and the speed
@@ -36,6 +36,11 @@ ACCURACY_TARGET = 5e-3
 # its resampler's passband (1 − orders.TRANSITION / 2): the output must reach it at top speed.
 CUT_MAX_ORDER = 8.0
 PASSBAND_SHARE = 0.8
+# ... and the excitation's own orders up to the maps' highest (runup_orders.MAP_MAX_ORDER),
+# each with at least this many samples per period (the histories, the per-period envelope and
+# the transient view's ≥ 5 frames per period draw the top order from the samples)
+MAP_MAX_ORDER = 12.0
+MIN_SAMPLES_PER_PERIOD = 8.0
 # Explicit stability on the imaginary axis (RK44: |ωh| ≤ 2√2; RK67 taken as the same,
 # conservatively) and the margin kept below it.
 EXPLICIT_STABILITY = 2.0 * math.sqrt(2.0)
@@ -69,6 +74,15 @@ def sample_rate_needed(max_rpm: float, max_order: float = CUT_MAX_ORDER) -> floa
     """Sample rate [Hz] at which the order analysis passes ``max_order`` at ``max_rpm``
     (its passband ends at `PASSBAND_SHARE` of the time Nyquist order 30 f_s / rpm)."""
     return max_order * max_rpm / (30.0 * PASSBAND_SHARE)
+
+
+def output_rate_needed(max_rpm: float, orders) -> float:
+    """Sample rate [Hz] the run's output needs: the order analysis passes order
+    max(`CUT_MAX_ORDER`, the top excited order up to `MAP_MAX_ORDER`) at ``max_rpm``, and the
+    top excited order gets `MIN_SAMPLES_PER_PERIOD` samples per period."""
+    top = max(orders)
+    return max(sample_rate_needed(max_rpm, max(CUT_MAX_ORDER, min(top, MAP_MAX_ORDER))),
+               MIN_SAMPLES_PER_PERIOD * top * max_rpm / 60.0)
 
 
 def response_width(profile, orders, omega_n, zeta) -> np.ndarray:
@@ -148,14 +162,14 @@ def choose_explicit(profile, orders, omega_n, zeta, output_rate_hz=None, schemes
                     target: float = ACCURACY_TARGET) -> StepChoice:
     """Of ``schemes``, the one and its step that reach ``target`` with the fewest right-hand-side
     evaluations, within stability and (when the output is taken at every step, i.e.
-    ``output_rate_hz`` None) no larger than 1 / `sample_rate_needed`."""
+    ``output_rate_hz`` None) no larger than 1 / `output_rate_needed`."""
     omega_n = np.asarray(omega_n, float)
     omega_exc = max(orders) * profile.max_rpm * 2 * math.pi / 60.0
     width = response_width(profile, orders, omega_n, zeta)
     w_max = max(omega_n.max(initial=0.0), omega_exc)
     limits = {"stability": STABILITY_MARGIN * EXPLICIT_STABILITY / w_max}
     if output_rate_hz is None:
-        limits["output"] = 1.0 / sample_rate_needed(profile.max_rpm, CUT_MAX_ORDER)
+        limits["output"] = 1.0 / output_rate_needed(profile.max_rpm, orders)
     best = None
     for name in schemes:
         sch = SCHEMES[name]
