@@ -10,7 +10,8 @@ One ``.rrd`` per run with an embedded default blueprint. Modules, by concern:
 * `blueprint` — the default layout; `style` — colours and units shared by all;
 * `note` — `write_note_recording`, the small recording that replaces one that could not be written;
 * `readback` — `read_recording`, `verify_recording`; `viewer` — open a recording in the Rerun viewer,
-  and render it headless to PNG.
+  and render it headless to PNG;
+* `pandas_hold` — pandas held back from pyarrow while the recorder calls rerun (0.35 s of start-up).
 """
 
 from .blueprint import blueprint

@@ -202,6 +202,13 @@ def summary_markdown(r: RunReport) -> str:
             lines.append(f"| {CROSSCHECK_TARGETS[k][0]} | {v:.4g} | {target} | {'ok' if ok else '**MISSED**'} |")
         lines.append("")
         lines += [f"- *{CROSSCHECK_TARGETS[k][0]}*: {CROSSCHECK_TARGETS[k][1]}" for k, _ in checks]
+    notes = [(label, r.crosscheck[k]) for k, label in (("history_check", "history vs exact"),
+                                                        ("order2_check", "order 2 / exact transient"),
+                                                        ("exudyn_segment", "exact vs Exudyn, segment"))
+             if isinstance(r.crosscheck.get(k), str)]
+    if notes:
+        lines.append("")
+        lines += [f"- *{label}*: {text}" for label, text in notes]
     if r.nonlinear:
         lines.append("\n## Nonlinear mounts vs linear\n\n| mount | peak departure |\n|---|---|")
         lines += [f"| {k} | {100 * v:+.2f} % |" for k, v in r.nonlinear["peak_departure"].items()]
