@@ -142,7 +142,8 @@ def cmd_run(args) -> int:
     sc = _load(args)
     bar = ProgressBar(sys.stderr)
     try:
-        res = api.run(sc, rpm=args.rpm, duration_s=args.duration, out=args.out, progress=bar, force=args.force)
+        res = api.run(sc, rpm=args.rpm, duration_s=args.duration, out=args.out, progress=bar, force=args.force,
+                      solver=args.solver)
     finally:
         bar.close()
     if args.plot:
@@ -308,6 +309,8 @@ def build_parser() -> argparse.ArgumentParser:
                                  "command; a run-up sweeps continuously, so no STEP) (default: the scenario's "
                                  "[runup])")
     r.add_argument("--duration", help="simulated time [s] (default: the scenario's [runup] duration_s)")
+    r.add_argument("--solver", help="auto, rk44, rk67, generalized_alpha (Exudyn) or exact (the exact discrete-time "
+                                    "modal update of a linear scenario) (default: the scenario's [runup] solver)")
     r.add_argument("--out", help="output .rrd path, must not exist (default: a new logs/run-<scenario>-<time>.rrd)")
     r.add_argument("--force", **force)
     r.add_argument("--plot", action="store_true", help="write the order analysis as PNG figures into logs/")

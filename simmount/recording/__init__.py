@@ -10,14 +10,15 @@ One ``.rrd`` per run with an embedded default blueprint. Modules, by concern:
 * `blueprint` — the default layout; `style` — colours and units shared by all;
 * `note` — `write_note_recording`, the small recording that replaces one that could not be written;
 * `readback` — `read_recording`, `verify_recording`; `viewer` — open a recording in the Rerun viewer,
-  and render it headless to PNG.
+  and render it headless to PNG;
+* `pandas_hold` — pandas held back from pyarrow while the recorder calls rerun (0.35 s of start-up).
 """
 
 from .blueprint import blueprint
 from .note import write_note_recording
 from .readback import read_blueprint, read_recording, verify_recording
-from .recorder import SDK_VERSION, RunRecorder
+from .recorder import FLUSH_SAMPLES, SDK_VERSION, RunRecorder
 from .scene import equivalent_box as _equivalent_box
 
-__all__ = ["SDK_VERSION", "RunRecorder", "_equivalent_box", "blueprint", "read_blueprint", "read_recording",
+__all__ = ["FLUSH_SAMPLES", "SDK_VERSION", "RunRecorder", "_equivalent_box", "blueprint", "read_blueprint", "read_recording",
            "verify_recording", "write_note_recording"]

@@ -18,8 +18,12 @@ import rerun as rr
 
 from . import maps, scene, series, sink, style
 from .blueprint import blueprint
+from .pandas_hold import holding
 
 SDK_VERSION = rr.__version__
+# Samples buffered before they are logged: fewer, larger SDK calls (8000 → 20000 saved ~0.1 s of
+# the main thread on the default 20 s run, measured); a fault or Ctrl-C still logs the buffer.
+FLUSH_SAMPLES = 20000
 
 
 class RunRecorder:
@@ -41,6 +45,7 @@ class RunRecorder:
         Without it they come from the first logged chunk.
     """
 
+    @holding
     def __init__(self, path, system, name: str, display_scale: float | None = None, *, expected=None):
         self.path = Path(path)
         self.system = system
@@ -71,9 +76,12 @@ class RunRecorder:
         self.series = series.SeriesLogger(self.rec, system, True)
 
     # -- setup ---------------------------------------------------------------
-    def log_static(self, settings_md: str, profile) -> None:
-        """Settings text and the speed profile (monotonic: an ``rpm`` timeline)."""
+    @holding
+    def log_static(self, settings_md: str, profile, source: str = "Exudyn") -> None:
+        """Settings text, the speed profile (monotonic: an ``rpm`` timeline) and what integrated
+        the run (named in the transient 3D view: "Exudyn", or "exact update")."""
         self._settings_md = settings_md
+        self._source = source
         self._profile = profile
         self._monotonic = bool(np.all(np.diff(profile.speed_rpm) >= 0)) and not profile.is_constant
         self.series.monotonic = self._monotonic
@@ -108,6 +116,7 @@ class RunRecorder:
             map_captions=self._map_captions,
             ranges=self.series.ranges if self._finished_data else None,
             transient_note=self._transient_note(),
+            transient_source=getattr(self, "_source", "Exudyn"),
             ods=self._has_ods,
             scene_points=np.vstack([s.foundation.points, s.mount_points_global()]),
             n_modes=s.foundation.n_modes,
@@ -173,7 +182,8 @@ class RunRecorder:
         self.series.choose_units(pk["x_cg"], pk["theta"], pk["defl"], pk["resp"])
 
     # -- histories -----------------------------------------------------------
-    def log_chunk(self, h, frames_per_s: float | None = None, flush_samples: int = 8000) -> None:
+    @holding
+    def log_chunk(self, h, frames_per_s: float | None = None, flush_samples: int = FLUSH_SAMPLES) -> None:
         """Buffer one chunk of a `TimeHistory`; log the buffer (columnar, with its 3D
         frames) once it holds ``flush_samples`` samples. ``frames_per_s``: rate of the
         transient 3D view (None: every k-th sample, ≥ 5 frames per period of the highest
@@ -183,6 +193,7 @@ class RunRecorder:
         if sum(b.n_samples for b in self._buf) >= flush_samples:
             self.flush()
 
+    @holding
     def flush(self) -> None:
         """Log the buffered chunks now."""
         if not self._buf:
@@ -219,12 +230,14 @@ class RunRecorder:
             scene.log_transient(self.rec, self.system, h, pick, idx, self.display_scale, self.arrow_scale)
 
     # -- after the run -------------------------------------------------------
+    @holding
     def log_envelope(self, env: dict) -> None:
         """Per-period run-up envelope (time and rpm) beside the core's |F|(rpm)."""
         self.flush()
         if self._bp_logged:
             self.series.envelope(env, self._time_of_rpm())
 
+    @holding
     def log_orders(self, ro) -> None:
         """Order cuts on both timelines and the colormaps of a `RunOrders`."""
         self.flush()
@@ -258,6 +271,7 @@ class RunRecorder:
             return np.arange(np.floor(p.min_rpm), p.max_rpm + 1e-9, scene.ODS_STEP_RPM)
         return p.rpm(np.arange(0.0, p.duration_s + 1e-9, scene.ODS_CYCLE_S))
 
+    @holding
     def log_ods(self, shapes) -> None:
         """Frames of the operating deflection shapes (`simmount.response.OperatingShapes` at `ods_speeds`)."""
         self.flush()
@@ -281,6 +295,7 @@ class RunRecorder:
         scene.log_ods(self.rec, self.system, shapes, idx, phases, which, self.display_scale, self.arrow_scale)
         self._has_ods = True
 
+    @holding
     def log_events(self, events) -> None:
         """(time_s, rpm, level, text) entries for the events view (logged at `finish`)."""
         self._events.extend(events)
@@ -318,6 +333,7 @@ class RunRecorder:
         )
         return "\n".join(notes)
 
+    @holding
     def finish(self, summary_md: str, complete: bool) -> None:
         """Write the summary and events, mark complete/incomplete, write the final
         default blueprint and finalise the file (idempotent)."""

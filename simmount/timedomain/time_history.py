@@ -1,5 +1,5 @@
 """The sampled histories of a run (`TimeHistory`), built chunk by chunk from the Exudyn
-sensors (`history_from_chunk`)."""
+sensors (`history_from_chunk`) or from the exact solver's states (`exact_solver`)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,8 @@ class TimeHistory:
         Time [s], engine speed [rpm], crank angle [rad], F_z of the excitation (Eq. 12 for
         the paper's model) [N].
     engine : ndarray, shape (6, S)
-        x_cg [m] and θ_cg [rad] (Tait–Bryan angles, = θ of Eq. 5 for small motion).
+        x_cg [m] and θ_cg [rad] (the rotation vector of the engine's orientation, = θ of
+        Eq. 5 for small motion).
     mount_force : ndarray, shape (n_mounts, 3, S)
         Force each mount transmits to the foundation, global axes [N].
     mount_force_local : ndarray, shape (n_mounts, 3, S)
@@ -70,12 +71,12 @@ def history_from_chunk(system: MountSystem, model, profile: SpeedProfile, unbala
     d_loc = np.einsum("mia,mis->mas", rot, d_glob)
     n = system.foundation.n_modes
     if n:
-        # einsum, not BLAS gemm: see exudyn_solver.ChunkSolver._foundation_acceleration
-        q = np.einsum("ij,js->is", model.t_found, raw["z_f"])
-        qtt = np.einsum("ij,js->is", model.t_found, raw["z_f_tt"])
-        phi_r = np.array([system.foundation.shape_at(p) for p in system.response_points]).reshape(-1, 3, n)
-        rd = np.einsum("pik,ks->pis", phi_r, q)
-        ra = np.einsum("pik,ks->pis", phi_r, qtt)
+        # BLAS products (held to one thread by the run: see exudyn_solver.ChunkSolver._foundation_acceleration)
+        q = model.t_found @ raw["z_f"]
+        qtt = model.t_found @ raw["z_f_tt"]
+        phi_r = np.array([system.foundation.shape_at(p) for p in system.response_points]).reshape(-1, n)
+        rd = (phi_r @ q).reshape(-1, 3, t.size)
+        ra = (phi_r @ qtt).reshape(-1, 3, t.size)
     else:
         q = np.zeros((0, t.size))
         rd = ra = np.zeros((len(system.response_points), 3, t.size))
